@@ -1,0 +1,228 @@
+"""Studies: which cases to run (vehicle, track, soil, defects, speeds, receivers, buildings) and how.
+
+A study names one vehicle, track and soil, a list of defects and speeds, soil receivers and buildings. With
+no ``sweeps`` its cases are every defect at every speed. ``sweeps`` instead lists analyses (e.g. "defect type
+at 120 km/h", "speed over the negative pulse"), each a product of its own defects and speeds; the study's cases
+are the union, each case computed once.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from railvib.errors import InputError
+from railvib.models._base import Model, model_hash, param
+from railvib.models.building import Building
+from railvib.models.defect import Defect
+from railvib.models.receivers import Receivers
+from railvib.models.soil import Soil
+from railvib.models.track import Track
+from railvib.models.vehicle import Vehicle
+
+SPEED_RANGE_KMH = (20.0, 200.0)
+
+
+@dataclass(frozen=True)
+class Grid(Model):
+    """Frequency grid f_k = k·Δf, k = 0…N, shared by transfer functions, free field and buildings.
+
+    Time histories come from the inverse real FFT on this grid: duration T = 1/Δf, step Δt = 1/(2 f_max).
+    """
+
+    fmax_hz: float = param("Hz", "highest frequency", default=500.0, gt=0, le=5000)
+    df_hz: float = param("Hz", "frequency step", default=0.25, gt=0)
+
+    def _validate(self):
+        n = self.fmax_hz / self.df_hz
+        if abs(n - round(n)) > 1e-9 * max(n, 1):
+            raise InputError(f"fmax_hz/df_hz = {n:g} must be a whole number", key="df_hz", value=self.df_hz)
+
+    @property
+    def n_freqs(self) -> int:
+        """Number of frequencies including 0 Hz."""
+        return int(round(self.fmax_hz / self.df_hz)) + 1
+
+    @property
+    def freqs(self) -> np.ndarray:
+        """Frequencies [Hz], shape (n_freqs,)."""
+        return np.arange(self.n_freqs) * self.df_hz
+
+    @property
+    def duration(self) -> float:
+        """Record length T = 1/Δf [s]."""
+        return 1.0 / self.df_hz
+
+    @property
+    def dt(self) -> float:
+        """Time step of the time histories 1/(2 f_max) [s]."""
+        return 1.0 / (2.0 * self.fmax_hz)
+
+    @property
+    def n_times(self) -> int:
+        """Samples per time history, 2·(n_freqs − 1)."""
+        return 2 * (self.n_freqs - 1)
+
+    @property
+    def times(self) -> np.ndarray:
+        """Sample times [s], shape (n_times,)."""
+        return np.arange(self.n_times) * self.dt
+
+
+@dataclass(frozen=True)
+class SourceSettings(Model):
+    """Numerical settings of the time-domain source model."""
+
+    elements_per_bay: int = param("-", "rail finite elements per sleeper bay N_n", default=4, ge=1, le=32)
+    time_step: float = param("s", "integration time step", default=1e-4, gt=0, le=1e-2)
+    output_rate: float = param("Hz", "sampling rate of the recorded contact forces", default=5000.0, ge=1000)
+    run_in: float = param("m", "distance the front wheel travels before it reaches the defect", default=5.0, gt=0)
+    track_length: float | None = param(
+        "m", "length of the modelled track, which starts at x = 0 (null: long enough automatically)",
+        default=None, gt=0)
+
+    def _validate(self):
+        ratio = 1.0 / (self.output_rate * self.time_step)
+        if ratio < 1 - 1e-9:
+            raise InputError(f"time step too coarse for the output rate: needs <= 1/output_rate = "
+                             f"{1 / self.output_rate:g} s", key="time_step", value=self.time_step)
+        if abs(ratio - round(ratio)) > 1e-6 * ratio:
+            raise InputError(f"1/output_rate = {1 / self.output_rate:g} s must be a whole multiple of the time "
+                             f"step", key="time_step", value=self.time_step)
+
+
+@dataclass(frozen=True)
+class BuildingSite(Model):
+    """A building next to the track."""
+
+    building: Building = param("", "building model (built-in name or path in YAML)")
+    distance: float = param("m", "distance from the track centre line to the near facade", gt=0)
+    offset: float = param("m", "along-track position of the building centre, from the defect", default=0.0)
+    floors: tuple[int, ...] | None = param("-", "floors to report (0 = ground floor); null: the top floor",
+                                           default=None, ge=0)
+
+    def _validate(self):
+        if self.floors is not None:
+            for f in self.floors:
+                if f > self.building.storeys:
+                    raise InputError(f"the building has floors 0..{self.building.storeys}", key="floors",
+                                     value=list(self.floors))
+
+    @property
+    def label(self) -> str:
+        """Short name, e.g. ``apartment_8storey@20m``."""
+        return f"{self.building.name}@{self.distance:g}m"
+
+
+@dataclass(frozen=True)
+class Sweep(Model):
+    """One analysis of a study: the product of its defects and speeds (empty lists: the study's)."""
+
+    name: str = param("", "analysis name, e.g. defect_type")
+    defects: tuple[Defect, ...] = param("", "defects (empty: the study's)", default=())
+    speeds_kmh: tuple[float, ...] = param("km/h", "train speeds (empty: the study's)", default=(), gt=0)
+    buildings: tuple[BuildingSite, ...] | None = param("", "buildings (null: the study's)", default=None)
+    description: str = param("", "free text, e.g. the paper's figures it reproduces", default="")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One source run and everything computed from it. Built by :meth:`Study.cases`."""
+
+    vehicle: Vehicle
+    track: Track
+    soil: Soil
+    defect: Defect
+    speed_kmh: float
+    receivers: Receivers
+    buildings: tuple[BuildingSite, ...]
+    grid: Grid
+    source: SourceSettings
+    formulation: str
+    quasi_static: bool
+
+    @property
+    def id(self) -> str:
+        """Stable, readable case id, e.g. ``negative_pulse-120kmh-3f9a1c``."""
+        h = model_hash(self.vehicle, self.track, self.soil, self.defect, self.source,
+                       extra=[self.speed_kmh])[:6]
+        return f"{self.defect.name}-{self.speed_kmh:g}kmh-{h}"
+
+    @property
+    def speed(self) -> float:
+        """Train speed [m/s]."""
+        return self.speed_kmh / 3.6
+
+
+@dataclass(frozen=True)
+class Study(Model):
+    """A set of cases and how to compute them."""
+
+    name: str = param("", "study name")
+    vehicle: Vehicle = param("", "the train (built-in name or path in YAML)")
+    track: Track = param("", "the track")
+    soil: Soil = param("", "the soil")
+    defects: tuple[Defect, ...] = param("", "defects", min_len=1)
+    speeds_kmh: tuple[float, ...] = param("km/h", "train speeds", min_len=1, gt=0)
+    receivers: Receivers = param("", "soil-surface receivers")
+    buildings: tuple[BuildingSite, ...] = param("", "buildings next to the track", default=())
+    sweeps: tuple[Sweep, ...] = param("", "analyses (empty: every defect at every speed)", default=())
+    grid: Grid = param("", "frequency grid", default=Grid())
+    source: SourceSettings = param("", "source model settings", default=SourceSettings())
+    formulation: Literal["fixed_defect", "moving_load"] = param(
+        "", "free-field formulation: the paper's fixed defect, or moving loads (Lombaert & Degrande 2009)",
+        default="fixed_defect")
+    quasi_static: bool = param("", "add the quasi-static axle-load contribution (moving_load only)",
+                               default=False)
+    description: str = param("", "free text", default="")
+
+    def _validate(self):
+        lo, hi = SPEED_RANGE_KMH
+        for key, speeds in [("speeds_kmh", self.speeds_kmh)] + [
+                (f"sweeps[{i}].speeds_kmh", s.speeds_kmh) for i, s in enumerate(self.sweeps)]:
+            for v in speeds:
+                if not lo <= v <= hi:
+                    raise InputError(f"allowed: {lo:g} to {hi:g} [km/h]", key=key, value=v)
+        if self.quasi_static and self.formulation != "moving_load":
+            raise InputError("the quasi-static contribution needs formulation: moving_load", key="quasi_static",
+                             value=True)
+        L = self.source.track_length
+        if L is not None:
+            for key, defects in [("defects", self.defects)] + [
+                    (f"sweeps[{i}].defects", s.defects) for i, s in enumerate(self.sweeps)]:
+                for j, d in enumerate(defects):
+                    if d.position < 0 or d.position + d.extent > L:
+                        raise InputError(f"defect outside the track: the track spans 0 to {L:g} m (source."
+                                         f"track_length)", key=f"{key}[{j}].position", value=d.position)
+        names = [d.name for d in self.defects]
+        if len(set(names)) != len(names):
+            raise InputError("defect names must be distinct", key="defects", value=names)
+
+    def cases(self) -> list[Case]:
+        """The distinct cases of the study, in a stable order."""
+        sweeps = self.sweeps or (Sweep(name="all"),)
+        out, seen = [], set()
+        for sw in sweeps:
+            defects = sw.defects or self.defects
+            speeds = sw.speeds_kmh or self.speeds_kmh
+            for d in defects:
+                for v in speeds:
+                    key = (model_hash(d), float(v))
+                    if key in seen:
+                        continue
+                    seen.add(key)
+                    out.append(Case(self.vehicle, self.track, self.soil, d, float(v), self.receivers,
+                                    self.all_buildings, self.grid, self.source, self.formulation,
+                                    self.quasi_static))
+        return out
+
+    @property
+    def all_buildings(self) -> tuple[BuildingSite, ...]:
+        """Every building site of the study and its sweeps (each once)."""
+        sites = list(self.buildings)
+        for sw in self.sweeps:
+            for b in sw.buildings or ():
+                if b not in sites:
+                    sites.append(b)
+        return tuple(sites)
