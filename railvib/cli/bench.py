@@ -1,0 +1,59 @@
+"""``railvib bench [STAGE...]``: benchmarks, printed as JSON.
+
+Speed is measured here, never in tests. Each stage's benchmark lives in its subsystem and returns JSON-able data
+(median wall times of several runs, sizes, peak memory).
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import platform
+
+# stage -> "module:function"
+BENCHES = {
+    "source": "railvib.source.bench:bench_source",
+    "transfer": "railvib.transfer.bench:bench_transfer",
+    "building": "railvib.building.bench:bench_building",
+    "soil": "railvib.soil.bench:bench_soil",
+    "metrics": "railvib.metrics.bench:bench_metrics",
+    "study": "railvib.study.bench:bench_study",
+}
+
+
+def add_parser(sub):
+    p = sub.add_parser("bench", help="benchmarks (JSON)",
+                       description="Run benchmarks and print JSON: " + ", ".join(BENCHES) + ". With no STAGE: "
+                                   "the default study end to end, with every stage's time.")
+    p.add_argument("stages", nargs="*", metavar="STAGE", help="stages to benchmark")
+    p.add_argument("--repeat", type=int, default=3, help="runs per measurement (the median is reported)")
+    p.set_defaults(func=run)
+
+
+def available() -> dict:
+    """Benchmarks whose module exists in this build."""
+    out = {}
+    for name, target in BENCHES.items():
+        mod, fn = target.split(":")
+        try:
+            out[name] = getattr(importlib.import_module(mod), fn)
+        except ModuleNotFoundError as e:
+            if not mod.startswith(e.name or "\0"):
+                raise
+        except AttributeError:
+            continue
+    return out
+
+
+def run(args) -> int:
+    from railvib.errors import InputError
+    benches = available()
+    stages = args.stages or ["study"]
+    for s in stages:
+        if s not in benches:
+            raise InputError(f"allowed: {', '.join(benches)}", key="STAGE", value=s)
+    result = {"machine": {"python": platform.python_version(), "machine": platform.machine(),
+                          "processor": platform.processor()}}
+    for s in stages:
+        result[s] = benches[s](repeat=args.repeat)
+    print(json.dumps(result, indent=2, default=str))
+    return 0

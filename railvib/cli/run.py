@@ -1,0 +1,42 @@
+"""``railvib run [STUDY]``: the main job, a whole study from source to receiver."""
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+
+def add_parser(sub):
+    p = sub.add_parser("run", help="run a study (default: models/studies/default.yaml)",
+                       description="Run every case of a study: source model (Exudyn), 2.5D transfer functions, "
+                                   "free field, buildings, metrics, figures and report. An interrupted run "
+                                   "resumes with the cases that are not finished.")
+    p.add_argument("study", nargs="?", default="studies/default", help="study file or built-in name")
+    p.add_argument("--out", default=None, help="results folder (default: ./railvib-out/<study name>)")
+    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--dask", metavar="ADDRESS", default=None,
+                   help="run the cases on a running Dask cluster, e.g. tcp://127.0.0.1:8786 (dask extra)")
+    p.add_argument("--json", action="store_true", help="print the run's outcome as JSON at the end")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    import railvib
+    from railvib.study import run_study
+    study = railvib.io.load(args.study, expect="study")
+    out = Path(args.out) if args.out else Path("railvib-out") / study.name
+    t0 = time.perf_counter()
+
+    def say(msg):
+        print(f"[{time.perf_counter() - t0:7.1f} s] {msg}", file=sys.stderr if args.json else sys.stdout,
+              flush=True)
+
+    say(f"study {study.name!r}: {len(study.cases())} cases -> {out}")
+    res = run_study(study, out, workers=args.workers, dask_address=args.dask, progress=say)
+    say(f"finished: {len(res['ran'])} ran, {len(res['skipped'])} already done, {len(res['failed'])} failed; "
+        f"summary {out / 'summary.json'}, report {out / 'report.html'}")
+    if args.json:
+        print(json.dumps({k: v for k, v in res.items() if k != "summary"}, indent=2, default=str))
+    return 1 if res["failed"] else 0
