@@ -24,7 +24,7 @@ def run(args) -> int:
     t, signals, names = metrics.read_record_csv(args.file)
     result = metrics.record_metrics(t, signals, quantity=args.quantity, weighting=args.weighting, names=names)
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(json.dumps(result, indent=2, allow_nan=False))
     else:
-        print(metrics.format_metrics_table(result))
+        print(metrics.format_metrics_table(result), end="")
     return 0

@@ -24,7 +24,8 @@ def signal(x, key: str, min_samples: int = 1) -> np.ndarray:
     try:
         a = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
-        raise InputError("must be a numeric array of shape (n_t,) or (n_t, n_ch)", key=key) from None
+        raise InputError("must be a numeric array of shape (n_t,) or (n_t, n_ch)",
+                         key=key) from None
     if a.ndim not in (1, 2):
         raise InputError(f"must have shape (n_t,) or (n_t, n_ch); got {a.ndim} dimensions "
                          f"{a.shape}", key=key)
@@ -35,7 +36,8 @@ def signal(x, key: str, min_samples: int = 1) -> np.ndarray:
         raise InputError("has no channels (shape (n_t, 0))", key=key)
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a))[0]
-        raise InputError(f"contains NaN or inf (first at index {tuple(int(i) for i in bad)})", key=key)
+        where = tuple(int(i) for i in bad)
+        raise InputError(f"contains NaN or inf (first at index {where})", key=key)
     return a
 
 

@@ -1,9 +1,10 @@
 """One-third-octave band levels and decibel references.
 
-* Bands: IEC 61260-1:2014, base-10 system (5.2–5.4): exact mid-band frequencies
-  f_m = 10^(n/10) Hz (n = 0 is 1 Hz), band edges f_m·10^(∓1/20); nominal labels from
-  IEC 61260-1 Annex E (the R10 series 1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8 per decade).
-* References: ISO 1683:2015 Table 1 (velocity 1e-9 m/s, acceleration 1e-6 m/s²), 1e-8 m/s
+* Bands: IEC 61260-1:2014, base-10 system: exact mid-band frequencies f_m = 10^(n/10) Hz
+  (n = 0 is 1 Hz, G = 10^(3/10)), band edges f_m·G^(∓1/6) = f_m·10^(∓1/20); nominal labels
+  from its informative table of nominal mid-band frequencies (the R10 series 1, 1.25, 1.6, 2,
+  2.5, 3.15, 4, 5, 6.3, 8 per decade).
+* References: ISO 1683:2015 (velocity 1e-9 m/s, acceleration 1e-6 m/s²), 1e-8 m/s
   (common in building-vibration practice), DIN 45672-1 (velocity 5e-8 m/s), FTA (1 µin/s).
 
 Two band analyses are offered by :func:`third_octaves`:
@@ -11,9 +12,13 @@ Two band analyses are offered by :func:`third_octaves`:
 ``method="fft"`` (default)
     The exact band sum of the record's DFT: the mean square of the record is split over its
     bins k/T (Parseval) and each band gets the bins with f_lower ≤ f_k < f_upper. Exact for a
-    stationary record and for a transient that is quiet at both ends (the simulated
-    time histories of railvib), with no filter settling. A bin width 1/T cannot resolve a band
-    narrower than it: for a 4 s record the bands below 0.8 Hz hold no bin and come out NaN.
+    stationary record and for a transient that is quiet at both ends, with no filter
+    settling; and railvib's simulated time histories are inverse FFTs on the frequency grid
+    f_k = k/T, so this sum reproduces the model's own spectra. A bin width 1/T cannot resolve
+    a band narrower than it: in a 4 s record (bins every 0.25 Hz) the 0.63 Hz band holds no bin
+    and comes out NaN, and bands of one or two bins are coarse. A steady tone that does not
+    complete whole cycles in the record leaks (rectangular window) by less than 0.1 dB once
+    T·(band width) ≳ 20.
 ``method="filter"``
     A bank of order-3 Butterworth band-pass filters (second-order sections, designed per band
     at fs with the −3 dB points on the exact band edges), as IEC 61260-1 class 1 filter sets
@@ -37,12 +42,12 @@ __all__ = ["REFERENCES", "reference_value", "level_db", "band_numbers", "band_ce
 
 #: Named reference values: velocity [m/s], acceleration [m/s²].
 REFERENCES: dict[str, float] = {
-    "velocity": 1e-9,            # ISO 1683:2015 Table 1
+    "velocity": 1e-9,            # ISO 1683:2015
     "velocity-1e-9": 1e-9,
     "velocity-1e-8": 1e-8,       # common in European building-vibration practice
     "velocity-5e-8": 5e-8,       # DIN 45672-1
     "velocity-fta": 2.54e-8,     # 1 µin/s, FTA VdB
-    "acceleration": 1e-6,        # ISO 1683:2015 Table 1
+    "acceleration": 1e-6,        # ISO 1683:2015
     "acceleration-1e-6": 1e-6,
 }
 
@@ -98,7 +103,7 @@ def band_edges(centres_hz) -> tuple[np.ndarray, np.ndarray]:
 
 
 def nominal_frequencies(centres_hz) -> np.ndarray:
-    """Nominal mid-band frequencies [Hz] (IEC 61260-1 Annex E) of exact base-10 centres."""
+    """Nominal mid-band frequencies [Hz] (IEC 61260-1) of exact base-10 centres."""
     n = np.rint(10.0 * np.log10(np.asarray(centres_hz, dtype=float))).astype(int)
     return np.array([_R10[k % 10] * 10.0 ** (k // 10) for k in np.atleast_1d(n)]).reshape(n.shape)
 
@@ -108,8 +113,10 @@ def band_labels(centres_hz) -> list[str]:
     return [f"{v:.4g}" for v in np.atleast_1d(nominal_frequencies(centres_hz))]
 
 
-def _check_nyquist(upper, fs):
-    if upper[-1] > fs / 2.0:
+def _check_nyquist(upper, fs, method):
+    # a DFT bin may sit on Nyquist; a digital band-pass needs its upper edge strictly below it
+    limit = fs / 2.0 * ((1.0 + 1e-9) if method == "fft" else (1.0 - 1e-6))
+    if upper[-1] > limit:
         raise InputError(f"the top band's upper edge {upper[-1]:.4g} Hz is above the Nyquist "
                          f"frequency {fs / 2:g} Hz; lower fmax_hz or sample faster",
                          key="fmax_hz")
@@ -179,7 +186,7 @@ def third_octaves(x, fs: float, fmin_hz: float = 1.0, fmax_hz: float = 80.0,
     r = reference_value(ref)
     centres = band_centres(fmin_hz, fmax_hz)
     lower, upper = band_edges(centres)
-    _check_nyquist(upper, fs)
+    _check_nyquist(upper, fs, method)
     power = (_fft_band_power if method == "fft" else _filter_band_power)(a, fs, lower, upper)
     with np.errstate(divide="ignore", invalid="ignore"):
         levels = 10.0 * np.log10(power / (r * r))

@@ -1,13 +1,16 @@
 """Time-domain vibration metrics.
 
-* Running r.m.s., linear and exponential, and MTVV: ISO 2631-1:1997 6.3.1, Formulae (2) and (3);
-  the instrument side is ISO 8041-1:2017 5.7 (running r.m.s., τ = 1 s for whole-body vibration).
-* VDV: ISO 2631-1:1997 6.3.2, Formula (4); BS 6472-1:2008 Clause 3 (with ``Wb``/``Wd``).
+* Running r.m.s., linear and exponential, and MTVV: ISO 2631-1:1997 6.3.1 (running r.m.s.
+  method; τ = 1 s recommended); the instrument side is ISO 8041-1:2017 (its Tables 10 and 11
+  give the decay of both averagings).
+* VDV: ISO 2631-1:1997 6.3.2 (fourth power vibration dose method); BS 6472-1:2008 uses it with
+  ``Wb`` (vertical) and ``Wd`` (horizontal).
 * PPV and peak vector sum: DIN 4150-3, BS 7385-2, FTA (the unweighted peak particle velocity).
 * KB_F(t), KB_Fmax, KB_FTm: DIN 4150-2:1999 and DIN 45669-1:2010-09 5.1.6 (τ = 0.125 s
   exponential running r.m.s. of the KB-weighted velocity, normalised by v0 = 1 mm/s).
-* L_v [VdB]: FTA, *Transit Noise and Vibration Impact Assessment Manual* (FTA Report 0123,
-  2018) 5.1 and 6.1: 20 lg(v_rms / 1 µin/s), v_rms averaged over 1 s.
+* L_v [VdB]: FTA, *Transit Noise and Vibration Impact Assessment Manual* (FTA Report
+  No. 0123, 2018): 20 lg(v_rms / 1 µin/s), v_rms "typically calculated over a one-second
+  period".
 
 Every function takes time along axis 0: a 1-D array is one channel, an (n_t, n_ch) array is
 n_ch channels, and a per-channel result is a float (1-D input) or an (n_ch,) array.
@@ -86,7 +89,7 @@ def _weighted(acc, fs, weighting):
 
 def mtvv(acc, fs: float, weighting: str | None = "Wm", tau: float = 1.0,
          mode: str = "linear"):
-    """Maximum transient vibration value, ISO 2631-1:1997 6.3.1 Formula (3).
+    """Maximum transient vibration value, ISO 2631-1:1997 6.3.1: max over t0 of the running r.m.s.
 
     Parameters
     ----------
@@ -110,7 +113,7 @@ def mtvv(acc, fs: float, weighting: str | None = "Wm", tau: float = 1.0,
 
 
 def vdv(acc, fs: float, weighting: str | None = "Wb"):
-    """Vibration dose value, ISO 2631-1:1997 6.3.2 Formula (4): VDV = [∫ a_w⁴ dt]^¼.
+    """Vibration dose value, ISO 2631-1:1997 6.3.2: VDV = [∫ a_w⁴ dt]^¼.
 
     Parameters
     ----------
@@ -233,8 +236,10 @@ def vdb(vel, fs: float, tau: float = 1.0, mode: str = "linear"):
         Averaging time [s]; the FTA manual averages "over a one-second period".
     mode : {"linear", "exponential"}
         ``"linear"`` (default) is that one-second average taken literally, a 1 s sliding mean
-        square; ``"exponential"`` is the "slow" (τ = 1 s) detector many vibration meters use,
-        which reads up to ≈ 1 dB lower on short transients such as a single wheel passage.
+        square; ``"exponential"`` is the "slow" (τ = 1 s) detector many vibration meters use.
+        Both read E/τ for an impulse much shorter than τ (E = ∫v² dt); for an event lasting
+        about τ the exponential reads lower (−2 dB for a steady 1 s burst, 1 − e⁻¹ of its mean
+        square), and for a steady sine it adds the small ripple term (+0.02 dB at 10 Hz).
 
     Returns
     -------

@@ -2,10 +2,10 @@
 
 Exact analogue responses H(j2πf), evaluated stage by stage:
 
-* ISO 8041-1:2017, 5.5 and Table 3 (the parameters), Formulae (1)–(5): band-limiting high-pass
+* ISO 8041-1:2017, frequency weightings (parameters in its Table 3): band-limiting high-pass
   and low-pass (2nd-order Butterworth, Q = 1/√2), acceleration–velocity transition and upward
-  step. The same definitions are in ISO 2631-1:1997 Annex A (``Wk``, ``Wd``, ``Wc``, ``We``,
-  ``Wj``), ISO 2631-2:2003 Annex A (``Wm``, buildings) and ISO 2631-4:2001 Annex A / BS 6841:1987
+  step, multiplied. The same definitions are in ISO 2631-1:1997 Annex A (``Wk``, ``Wd``,
+  ``Wc``, ``We``, ``Wj``), ISO 2631-2:2003 Annex A (``Wm``, buildings) and ISO 2631-4:2001 Annex A / BS 6841:1987
   / BS 6472-1:2008 (``Wb``). BS 6841 writes ``Wb`` with gain 0.4 and an un-normalised upward
   step; it is the same response, so it is given here once, in the ISO 8041-1 form.
 * DIN 45669-1:2010-09, 5.2.3 (used by DIN 4150-2): the ``KB`` weighting of a velocity signal,
@@ -152,8 +152,7 @@ def weighting(name: str, freqs_hz) -> np.ndarray:
     if not np.all(np.isfinite(f)):
         raise InputError("frequencies must be finite", key="freqs_hz")
     s = 2j * np.pi * f
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h = _kb(s) if canon == "KB" else _stages(PARAMETERS[canon], s)
+    h = _kb(s) if canon == "KB" else _stages(PARAMETERS[canon], s)
     return np.asarray(h, dtype=complex)
 
 
