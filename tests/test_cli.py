@@ -1,0 +1,46 @@
+"""The command line: help, metrics of a recorded signal, clean one-line errors."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "railvib", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=300)
+
+
+def test_help_lists_the_commands():
+    r = _cli("--help")
+    assert r.returncode == 0
+    for cmd in ("models", "check", "metrics", "run", "bench"):
+        assert cmd in r.stdout
+
+
+def test_metrics_json_of_a_sine(tmp_path):
+    fs, f, amp = 1000.0, 16.0, 2.0e-3  # 2 mm/s amplitude at 16 Hz for 5 s
+    t = np.arange(int(5 * fs)) / fs
+    v = amp * np.sin(2 * np.pi * f * t)
+    p = tmp_path / "rec.csv"
+    np.savetxt(p, np.column_stack([t, v]), delimiter=",", header="t_s,v_z", comments="")
+    r = _cli("metrics", str(p), "--json")
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)
+    ch = res["channels"][0]
+    assert ch["name"] == "v_z"
+    # PPV is the largest sample; the RMS of a whole number of periods is amp/√2
+    assert ch["ppv_mm_s"] == pytest.approx(np.max(np.abs(v)) * 1e3, rel=1e-9)
+    assert ch["rms_velocity_m_s"] == pytest.approx(amp / np.sqrt(2), rel=1e-9)
+
+
+def test_metrics_bad_csv_is_one_line(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("t,v\n0,0\n0.001,nan\n0.002,0\n")
+    r = _cli("metrics", str(p))
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "bad.csv" in r.stderr
