@@ -1,0 +1,157 @@
+"""End-to-end studies on a small case: serial, resumed, in two processes, on a real Dask cluster, and with the
+moving-load formulation. Every run must give the same summary; a failing case must not stop the others."""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import railvib
+from railvib.study import run_study
+from railvib.study import pipeline
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def small():
+    return railvib.load(DATA / "study_small.yaml")
+
+
+@pytest.fixture(scope="module")
+def serial(small, tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    res = run_study(small, out, progress=None)
+    return out, res
+
+
+def _summary(out):
+    return json.loads((Path(out) / "summary.json").read_text())
+
+
+def test_serial_study_outputs(small, serial):
+    out, res = serial
+    assert not res["failed"] and len(res["ran"]) == len(small.cases()) == 2
+    s = _summary(out)
+    assert s["study"] == "small"
+    rows = s["cases"]
+    assert len(rows) == 2 * (2 + 1)  # per case: two soil receivers and the pavilion's top floor
+    for r in rows:
+        for k in ("ppv_mm_s", "mtvv_m_s2", "vdv_m_s175", "kb_fmax", "vdb"):
+            assert math.isfinite(r[k]) and r[k] > 0, (k, r)
+        assert r["third_octave"]["ref"]
+    soil = {(r["defect"], r["distance_m"]): r for r in rows if r["receiver"] == "soil"}
+    for d in ("negative_pulse", "step_up"):
+        assert soil[(d, 8.0)]["ppv_mm_s"] > soil[(d, 20.0)]["ppv_mm_s"]  # attenuation with distance
+    assert {r["receiver"] for r in rows} == {"soil", "building:pavilion:1"}
+    assert (out / "metrics.csv").read_text().count("\n") == len(rows) + 1
+    assert (out / "report.md").exists() and (out / "report.html").exists()
+    for c in small.cases():
+        d = out / "cases" / c.id
+        assert (d / "freefield.npz").exists() and (d / "result.json").exists()
+
+
+def test_interrupted_study_resumes_with_the_same_summary(small, serial, tmp_path):
+    calls = []
+
+    def interrupt_second(case, d):
+        calls.append(case.id)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # Ctrl-C in the middle of the second case
+        return pipeline.run_case(case, d)
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(small, tmp_path, case_fn=interrupt_second, progress=None)
+    first, second = [c.id for c in small.cases()]
+    assert (tmp_path / "cases" / first / "result.json").exists()
+    assert not (tmp_path / "cases" / second / "result.json").exists()
+    res = run_study(small, tmp_path, progress=None)
+    assert res["skipped"] == [first] and res["ran"] == [second]
+    assert _summary(tmp_path) == _summary(serial[0])
+
+
+def test_a_failing_case_does_not_stop_the_others(small, serial, tmp_path):
+    first, second = [c.id for c in small.cases()]
+
+    def crash_first(case, d):
+        if case.id == first:
+            raise RuntimeError("solver diverged")
+        return pipeline.run_case(case, d)
+
+    res = run_study(small, tmp_path, case_fn=crash_first, progress=None)
+    assert set(res["failed"]) == {first} and "solver diverged" in res["failed"][first]
+    assert res["ran"] == [second]
+    assert "solver diverged" in (tmp_path / "cases" / first / "error.txt").read_text()
+    res = run_study(small, tmp_path, progress=None)  # the next run retries only the failed case
+    assert res["ran"] == [first] and not res["failed"]
+    assert _summary(tmp_path) == _summary(serial[0])
+
+
+def test_two_workers_identical_to_serial(small, serial, tmp_path):
+    res = run_study(small, tmp_path, workers=2, progress=None)
+    assert not res["failed"]
+    assert _summary(tmp_path) == _summary(serial[0])
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture()
+def dask_cluster(tmp_path):
+    pytest.importorskip("distributed")
+    dask = shutil.which("dask") or str(Path(sys.executable).parent / "dask")
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    log = open(tmp_path / "dask.log", "w")
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=log, stderr=log)]
+    try:
+        from distributed import Client
+        deadline = time.time() + 60
+        client = None
+        while client is None:
+            try:
+                client = Client(addr, timeout="2s")
+            except OSError:
+                if time.time() > deadline:
+                    raise
+                time.sleep(0.5)
+        for _ in range(2):
+            procs.append(subprocess.Popen([dask, "worker", addr, "--nworkers", "1", "--nthreads", "1",
+                                           "--no-dashboard", "--local-directory", str(tmp_path / "w")],
+                                          stdout=log, stderr=log))
+        client.wait_for_workers(2, timeout=90)
+        client.close()
+        yield addr
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        log.close()
+
+
+def test_dask_cluster_identical_to_serial(small, serial, tmp_path, dask_cluster):
+    res = run_study(small, tmp_path / "out", dask_address=dask_cluster, progress=None)
+    assert not res["failed"] and len(res["ran"]) == 2
+    assert _summary(tmp_path / "out") == _summary(serial[0])
+
+
+def test_out_dir_of_another_study_is_refused(small, serial):
+    other = small.replace(name="other")
+    with pytest.raises(railvib.InputError, match="another study"):
+        run_study(other, serial[0], progress=None)
