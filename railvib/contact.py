@@ -1,0 +1,78 @@
+"""Wheel–rail Hertz contact: the stiffness of the paper's eq. 4 and the force law.
+
+    K_H = n·E / (3(1 − ν²)) · sqrt(8 / (1/R_wheel + 1/R_rail))          [N/m^1.5]    (eq. 4)
+    F   = K_H · max(δ, 0)^1.5                                              [N]
+
+with δ [m] the compression of the contact (positive when pressed together) and F = 0 when the wheel leaves
+the rail (loss of contact). In railvib's 2D source model a wheelset stands for both wheels of the axle, which
+act in parallel on the one beam that stands for both rails: F_axle = wheels_per_axle · K_H · δ^1.5.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from railvib.errors import InputError
+
+__all__ = ["hertz_constant", "wheel_hertz_constant", "axle_hertz_constant", "hertz_force", "hertz_stiffness",
+           "static_compression"]
+
+
+def hertz_constant(youngs_modulus: float, poisson_ratio: float, wheel_radius: float, rail_radius: float,
+                   hertz_coefficient: float = 1.0) -> float:
+    """Hertz contact constant of one wheel on one rail, eq. 4 of the paper.
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        E of wheel and rail steel [Pa].
+    poisson_ratio : float
+        ν [-].
+    wheel_radius, rail_radius : float
+        Rolling radius of the wheel and transverse radius of the rail head [m].
+    hertz_coefficient : float
+        Dimensionless n of eq. 4 (contact-geometry dependent) [-].
+
+    Returns
+    -------
+    float
+        K_H [N/m^1.5].
+    """
+    for key, val in (("youngs_modulus", youngs_modulus), ("wheel_radius", wheel_radius),
+                     ("rail_radius", rail_radius), ("hertz_coefficient", hertz_coefficient)):
+        if not val > 0:
+            raise InputError("allowed: > 0", key=key, value=val)
+    if not 0 <= poisson_ratio < 0.5:
+        raise InputError("allowed: 0 <= nu < 0.5", key="poisson_ratio", value=poisson_ratio)
+    return (hertz_coefficient * youngs_modulus / (3.0 * (1.0 - poisson_ratio ** 2))
+            * np.sqrt(8.0 / (1.0 / wheel_radius + 1.0 / rail_radius)))
+
+
+def wheel_hertz_constant(vehicle, track) -> float:
+    """K_H of one wheel of ``vehicle`` on one rail of ``track`` [N/m^1.5] (eq. 4)."""
+    c = vehicle.contact
+    return hertz_constant(c.youngs_modulus, c.poisson_ratio, vehicle.wheel_radius, track.rail.head_radius,
+                          c.hertz_coefficient)
+
+
+def axle_hertz_constant(vehicle, track) -> float:
+    """Contact constant of a whole wheelset in the 2D model: wheels_per_axle · K_H [N/m^1.5]."""
+    return vehicle.contact.wheels_per_axle * wheel_hertz_constant(vehicle, track)
+
+
+def hertz_force(delta, k_h: float) -> np.ndarray:
+    """Contact force F = K_H·max(δ, 0)^1.5 [N] for compressions ``delta`` [m] (any shape)."""
+    d = np.maximum(np.asarray(delta, float), 0.0)
+    return k_h * d * np.sqrt(d)
+
+
+def hertz_stiffness(delta, k_h: float) -> np.ndarray:
+    """Tangent contact stiffness dF/dδ = 1.5·K_H·sqrt(max(δ, 0)) [N/m]."""
+    return 1.5 * k_h * np.sqrt(np.maximum(np.asarray(delta, float), 0.0))
+
+
+def static_compression(load, k_h: float) -> np.ndarray:
+    """Compression δ = (F/K_H)^(2/3) [m] that carries the load ``load`` [N] (inverse of :func:`hertz_force`)."""
+    f = np.asarray(load, float)
+    if np.any(f < 0):
+        raise InputError("a contact cannot carry tension", key="load", value=float(f.min()))
+    return (f / k_h) ** (2.0 / 3.0)

@@ -1,0 +1,76 @@
+"""Benchmark of the source model: the 3-car AM96 at 120 km/h over a negative pulse, full passage, 5 kHz output."""
+from __future__ import annotations
+
+import os
+import platform
+import resource
+import statistics
+import time
+
+import numpy as np
+
+__all__ = ["bench_source"]
+
+# used only if railvib.soil.clm_parameters is not available in this build (reported in the output)
+_FALLBACK_CLM = dict(m_f=600.0, k_f=1.5e8, d_f=3.0e5, k_c=2.0e7, d_c=5.0e4)
+
+
+def bench_source(repeat: int = 3, vehicle: str = "vehicles/am96", track: str = "tracks/ballast",
+                 soil: str = "soils/homogeneous", defect: str = "defects/negative_pulse",
+                 speed_kmh: float = 120.0, variants: bool = True) -> dict:
+    """Run the source benchmark ``repeat`` times and return JSON-able medians.
+
+    Returns
+    -------
+    dict
+        ``wall_time_s`` (median of build + solve), ``solver_wall_time_s``, ``cpu_time_s``, ``simulated_time_s``,
+        ``wall_per_simulated_s``, ``dofs``, ``steps``, ``newton_iterations_per_step``, ``jacobian_updates``,
+        ``peak_memory_mb`` (peak resident set of the process), ``runs`` (each run), the case and settings.
+        With ``variants``, ``variants`` holds one run each of the faster step settings (fine step 5e-5 s at the
+        defect; 2e-4 s throughout) with their peak-force deviation from the default run.
+    """
+    import railvib
+    from railvib.source import simulate
+    veh, trk, sl, dfc = (railvib.load(vehicle), railvib.load(track), railvib.load(soil), railvib.load(defect))
+    clm, clm_source = None, "railvib.soil.clm_parameters"
+    try:
+        from railvib.soil import clm_parameters  # noqa: F401
+    except ImportError:
+        try:
+            from railvib.soil.clm import clm_parameters  # noqa: F401,F811
+        except ImportError:
+            clm, clm_source = _FALLBACK_CLM, "explicit fallback values (railvib.soil.clm_parameters not available)"
+    runs = []
+    for _ in range(max(1, int(repeat))):
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = simulate(veh, trk, sl, dfc, speed_kmh, clm=clm, visual=False)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        m = res.meta
+        runs.append(dict(wall_time_s=wall, cpu_time_s=cpu, solver_wall_time_s=m["wall_time_s"],
+                         solver_cpu_time_s=m.get("cpu_time_s"), steps=m["steps"],
+                         newton_iterations_per_step=m["newton_iterations_per_step"],
+                         jacobian_updates=m["jacobian_updates"], peak_force_n=float(res.peak_force.max())))
+    med = lambda k: statistics.median(r[k] for r in runs)  # noqa: E731
+    var = []
+    if variants:
+        for label, kw in (("fine step 5e-5 s at the defect", dict(dt_impact=5e-5)),
+                          ("2e-4 s throughout (not converged at sharp defects)", dict(dt_impact=None))):
+            t0, c0 = time.perf_counter(), time.process_time()
+            rv = simulate(veh, trk, sl, dfc, speed_kmh, clm=clm, visual=False, **kw)
+            var.append(dict(label=label, wall_time_s=time.perf_counter() - t0, cpu_time_s=time.process_time() - c0,
+                            steps=rv.meta["steps"], newton_iterations_per_step=rv.meta["newton_iterations_per_step"],
+                            peak_force_n=float(rv.peak_force.max()),
+                            max_peak_deviation=float(np.max(np.abs(rv.peak_force / res.peak_force - 1)))))
+    return dict(
+        case=dict(vehicle=veh.name, n_cars=veh.n_cars, track=trk.name, soil=sl.name, defect=dfc.name,
+                  defect_type=dfc.type, speed_kmh=speed_kmh, output_rate_hz=1.0 / res.dt, dt_s=m["dt"],
+                  contact=m["contact_mode"], clm=m["clm"], clm_source=clm_source, clm_fit=m.get("clm_fit")),
+        repeat=len(runs), wall_time_s=med("wall_time_s"), cpu_time_s=med("cpu_time_s"),
+        solver_wall_time_s=med("solver_wall_time_s"), simulated_time_s=float(res.t[-1]),
+        wall_per_simulated_s=med("wall_time_s") / float(res.t[-1]), dofs=m["dofs"], steps=runs[0]["steps"],
+        newton_iterations_per_step=med("newton_iterations_per_step"), jacobian_updates=med("jacobian_updates"),
+        peak_force_n=runs[0]["peak_force_n"],
+        peak_memory_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        target_wall_time_s=20.0, machine=dict(python=platform.python_version(), processor=platform.machine(),
+                                              load_average=list(os.getloadavg())),
+        runs=runs, variants=var)

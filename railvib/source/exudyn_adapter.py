@@ -1,0 +1,759 @@
+"""The Exudyn adapter: the ONLY railvib module that imports exudyn.
+
+It turns railvib's pure-numpy pieces (vehicle layout and static state, assembled track matrices, wheel path,
+Hertz constant) into one Exudyn multibody system, runs Exudyn's implicit solver and hands plain numpy arrays
+back. Exudyn's CamelCase stays inside this file.
+
+Layout (see ``/work/shared/design/exudyn-notes.md``):
+
+- vehicle: car bodies and bogies ``NodeRigidBody2D`` + ``ObjectRigidBody2D`` (x, y, φ), wheelsets
+  ``NodePoint2D`` + ``ObjectMassPoint2D`` (x, y); every body starts with the train speed v in x and nothing ever
+  pushes in x, so x = x_0 + v·t exactly and the physical DOFs are the 10 per car of the paper (bounce and pitch
+  of body and bogies, bounce of the wheelsets). The moving x only makes the stored solution a true replay of the
+  passage. Suspensions are ``ObjectConnectorCartesianSpringDamper`` with stiffness and damping in y only,
+  between ``MarkerBodyPosition`` markers at the lever arms. Gravity: ``LoadMassProportional``.
+- track: one ``ObjectGenericODE2`` with the sparse M, K, D of :mod:`railvib.track`; one ``NodeGenericODE2``
+  (w, θ) per rail node and one node for all substructure DOFs; a trivial ``jacobianUserFunction`` so that
+  Exudyn adds K and D itself (without it the whole object is differentiated numerically: trap 1).
+- contact: one 6-coordinate ``ObjectGenericODE2`` per wheelset, ``[w_e, θ_e, w_e+1, θ_e+1, x_w, y_w]``, on the
+  rail element under the wheel, with F = K·max(δ, 0)^1.5, δ = N(ξ)·q_rail + r − y_w, ξ from x_c = x_0 + v·t.
+  Its force user function is symbolic (compiled expression tree, 6 < 8 coordinates: trap 2) or Python. A
+  ``PreStepUserFunction`` moves each element on to the next rail element (``AssembleLTGLists`` and a Jacobian
+  update every few steps: trap 3) and passes the time-dependent numbers (Hermite weights of x_c, wheel-path
+  height r(x_c)) as symbolic variables.
+"""
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import itertools
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import exudyn as exu
+import exudyn.graphics as gfx
+import exudyn.itemInterface as ei
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+from railvib.errors import InputError
+
+__all__ = ["Handles", "new_system", "build_exudyn", "add_vehicle", "solve", "call_hook", "load_solution",
+           "exudyn_version"]
+
+_uid = itertools.count()
+
+# reference heights for drawing (the springs act in y only, so these only place the graphics)
+BOGIE_HEIGHT = 0.35   # bogie centre above the wheel centre [m]
+BODY_HEIGHT = 2.2     # car body centre above the wheel centre [m]
+
+
+def exudyn_version() -> str:
+    """Installed Exudyn version."""
+    return exu.GetVersionString()
+
+
+@dataclass
+class Handles:
+    """Exudyn item numbers of a railvib source model (plain ints), for hooks, sensors and the viewer.
+
+    Wheelsets are numbered front to rear; ``bogie_*[i][k]`` is bogie k (0 = front) of car i; ``primary[j]``
+    connects wheelset j to its bogie; ``secondary[i][k]`` connects bogie k of car i to its body.
+    ``static`` holds the static spring forces [N] (``primary_force`` (n_w,), ``secondary_force`` (n_cars, 2)),
+    and ``primary_offset`` / ``secondary_offset`` the unstressed y lengths [m] of the Cartesian spring-dampers.
+    Their ``springForceUserFunction(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset)`` gets
+    the elongation (y_upper − y_lower − offset, negative when compressed) and returns the force vector f
+    (linear law: f = k·displacement + d·velocity; −f acts on the upper marker).
+    """
+
+    ground: int = -1
+    rail_nodes: list = field(default_factory=list)
+    substructure_node: int = -1
+    track_object: int = -1
+    wheel_nodes: list = field(default_factory=list)
+    wheel_objects: list = field(default_factory=list)
+    body_nodes: list = field(default_factory=list)
+    body_objects: list = field(default_factory=list)
+    bogie_nodes: list = field(default_factory=list)
+    bogie_objects: list = field(default_factory=list)
+    primary: list = field(default_factory=list)
+    secondary: list = field(default_factory=list)
+    gravity_loads: list = field(default_factory=list)
+    contact_objects: list = field(default_factory=list)
+    contact_sensors: list = field(default_factory=list)
+    wheel_sensors: list = field(default_factory=list)
+    static: dict = field(default_factory=dict)
+    primary_offset: float = BOGIE_HEIGHT
+    secondary_offset: float = BODY_HEIGHT - BOGIE_HEIGHT
+    contact_mode: str = "symbolic"
+    stats: dict = field(default_factory=dict)
+    visual: dict = field(default_factory=dict)
+    keep: list = field(default_factory=list)        # user-function objects that must stay alive
+
+
+def new_system():
+    """A fresh Exudyn SystemContainer and MainSystem."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    return SC, mbs
+
+
+def _matrix_container(A):
+    mc = exu.MatrixContainer()
+    mc.SetWithSparseMatrix(A.tocsr(), useDenseMatrix=False) if hasattr(A, "tocsr") else mc.SetWithDenseMatrix(A)
+    return mc
+
+
+def _empty_container(n):
+    mc = exu.MatrixContainer()
+    mc.SetWithSparseMatrix(np.zeros((0, 3)), n, n, useDenseMatrix=False)
+    return mc
+
+
+# ----------------------------------------------------------------------------------------------- vehicle
+def add_vehicle(mbs, vehicle, lay, state, speed: float, *, wheel_radius: float | None = None,
+                gravity: float = 9.81, visual: bool = True) -> dict:
+    """Add the cars of ``vehicle`` (10 DOF each) in static equilibrium ``state`` at ``lay`` positions.
+
+    Returns
+    -------
+    dict of lists of item numbers (keys as in :class:`Handles`).
+    """
+    R = float(wheel_radius or vehicle.wheel_radius)
+    yw0, yb0, yc0 = R, R + BOGIE_HEIGHT, R + BODY_HEIGHT
+    out = {k: [] for k in ("wheel_nodes", "wheel_objects", "body_nodes", "body_objects", "bogie_nodes",
+                           "bogie_objects", "primary", "secondary", "gravity_loads")}
+    cbody, cbogie, cwheel = [0.2, 0.45, 0.8, 1.0], [0.35, 0.35, 0.35, 1.0], [0.15, 0.15, 0.15, 1.0]
+
+    def marker(body, lp):
+        return mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body, localPosition=lp))
+
+    def gravity_load(body):
+        m = mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
+        out["gravity_loads"].append(int(mbs.AddLoad(ei.LoadMassProportional(markerNumber=m,
+                                                                             loadVector=[0, -gravity, 0]))))
+
+    for i, car in enumerate(vehicle.cars):
+        b, a = lay.half_bogie_distance[i], lay.half_wheelbase[i]
+        gbody = [gfx.Brick(centerPoint=[0, 0.4, 0], size=[car.length * 0.98, 2.8, 0.5], color=cbody)] if visual else []
+        nC = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[lay.body_x[i], yc0, 0],
+                                            initialCoordinates=[0, state.body_y[i], state.body_phi[i]],
+                                            initialVelocities=[speed, 0, 0]))
+        oC = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=nC, mass=car.body_mass,
+                                                inertia=car.body_pitch_inertia,
+                                                visualization=ei.VObjectRigidBody2D(graphicsData=gbody)))
+        out["body_nodes"].append(int(nC))
+        out["body_objects"].append(int(oC))
+        gravity_load(oC)
+        bn, bo, sec = [], [], []
+        for k in range(2):
+            gbog = [gfx.Brick(centerPoint=[0, 0, 0.3], size=[2 * a + 0.8, 0.4, 0.4], color=cbogie)] if visual else []
+            nB = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[lay.bogie_x[i, k], yb0, 0],
+                                                initialCoordinates=[0, state.bogie_y[i, k], state.bogie_phi[i, k]],
+                                                initialVelocities=[speed, 0, 0]))
+            oB = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=nB, mass=car.bogie_mass,
+                                                    inertia=car.bogie_pitch_inertia,
+                                                    visualization=ei.VObjectRigidBody2D(graphicsData=gbog)))
+            bn.append(int(nB))
+            bo.append(int(oB))
+            gravity_load(oB)
+            sgn = 1.0 if k == 0 else -1.0          # front bogie ahead of the body centre
+            m0, m1 = marker(oB, [0, 0, 0]), marker(oC, [sgn * b, 0, 0])
+            sec.append(int(mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m0, m1], stiffness=[0, car.secondary_stiffness, 0],
+                damping=[0, car.secondary_damping, 0], offset=[0, yc0 - yb0, 0],
+                visualization=ei.VObjectConnectorCartesianSpringDamper(show=False)))))
+            for s in (1.0, -1.0):                  # front, rear wheelset of this bogie
+                j = len(out["wheel_nodes"])
+                gw = [gfx.Cylinder(pAxis=[0, 0, 0.5], vAxis=[0, 0, 0.4], radius=R, color=cwheel, nTiles=24)] \
+                    if visual else []
+                nW = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[lay.wheel_x[j], yw0],
+                                                initialCoordinates=[0, state.wheel_y[j]],
+                                                initialVelocities=[speed, 0]))
+                oW = mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nW, mass=car.wheelset_mass,
+                                                        visualization=ei.VObjectMassPoint2D(graphicsData=gw)))
+                out["wheel_nodes"].append(int(nW))
+                out["wheel_objects"].append(int(oW))
+                gravity_load(oW)
+                m0, m1 = marker(oW, [0, 0, 0]), marker(oB, [s * a, 0, 0])
+                out["primary"].append(int(mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
+                    markerNumbers=[m0, m1], stiffness=[0, car.primary_stiffness, 0],
+                    damping=[0, car.primary_damping, 0], offset=[0, yb0 - yw0, 0],
+                    visualization=ei.VObjectConnectorCartesianSpringDamper(show=False)))))
+        out["bogie_nodes"].append(bn)
+        out["bogie_objects"].append(bo)
+        out["secondary"].append(sec)
+    return out
+
+
+# ----------------------------------------------------------------------------------------------- track
+def _add_track(mbs, fe, u0, h: Handles, visual: bool, visual_scale: float):
+    nr = fe.n_rail_dof
+    nsub = fe.n_dof - nr
+    h.rail_nodes = [int(mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0, 0.0],
+                                                      initialCoordinates=[float(u0[2 * k]), float(u0[2 * k + 1])],
+                                                      initialCoordinates_t=[0.0, 0.0],
+                                                      numberOfODE2Coordinates=2)))
+                    for k in range(fe.n_nodes)]
+    h.substructure_node = int(mbs.AddNode(ei.NodeGenericODE2(
+        referenceCoordinates=[0.0] * nsub, initialCoordinates=[float(v) for v in u0[nr:]],
+        initialCoordinates_t=[0.0] * nsub, numberOfODE2Coordinates=nsub)))
+    empty = _empty_container(fe.n_dof)
+
+    def track_jacobian(mbs_, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        return empty        # linear object: Exudyn adds K and D itself (trap 1)
+
+    h.keep += [empty, track_jacobian]
+    vis = ei.VObjectGenericODE2(show=False)
+    if visual:
+        xr = np.asarray(fe.x_nodes)
+        rail_nodes = h.rail_nodes
+        cfg = exu.ConfigurationType.Visualization
+        otype = exu.OutputVariableType.Coordinates
+        h.visual["scale"] = float(visual_scale)
+
+        def rail_graphics(mbs_, itemNumber):
+            sc = h.visual.get("scale", visual_scale)
+            w = np.array([mbs_.GetNodeOutput(n, otype, configuration=cfg)[0] for n in rail_nodes])
+            pts = np.column_stack([xr, sc * w, np.zeros_like(xr)])
+            pts = pts[:: max(1, fe.n_per_bay // 2)]
+            g = []
+            for p, q in zip(pts[:-1], pts[1:]):   # thin quads: visible to the raytracer
+                d = 0.06
+                g.append(gfx.Quad([[p[0], p[1] - d, 1.0], [q[0], q[1] - d, 1.0], [q[0], q[1] + d, 1.0],
+                                   [p[0], p[1] + d, 1.0]], color=[0.6, 0.1, 0.1, 1.0]))
+            return g
+
+        h.keep.append(rail_graphics)
+        vis = ei.VObjectGenericODE2(show=True, graphicsDataUserFunction=rail_graphics)
+    h.track_object = int(mbs.AddObject(ei.ObjectGenericODE2(
+        nodeNumbers=h.rail_nodes + [h.substructure_node], massMatrix=_matrix_container(fe.M),
+        stiffnessMatrix=_matrix_container(fe.K), dampingMatrix=_matrix_container(fe.D),
+        jacobianUserFunction=track_jacobian, visualization=vis)))
+    if visual:
+        # sleepers / fastenings, static graphics on the ground
+        g = [gfx.Brick(centerPoint=[float(x), -0.15, 0.5], size=[0.26, 0.2, 0.3], color=[0.45, 0.45, 0.4, 1.0])
+             for x in fe.support_x]
+        for x_a, x_b in h.visual.get("marks", []):       # the defect, below the rail
+            g.append(gfx.Brick(centerPoint=[0.5 * (x_a + x_b), -0.45, 0.6], size=[max(x_b - x_a, 0.3), 0.25, 0.3],
+                               color=[0.8, 0.1, 0.1, 1.0]))
+        h.ground = int(mbs.AddObject(ei.ObjectGround(visualization=ei.VObjectGround(graphicsData=g))))
+
+
+# ----------------------------------------------------------------------------------------------- contact
+def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
+    """One 6-coordinate contact element per wheelset, re-targeted along the rail in a PreStep function.
+
+    The contact point of wheelset j is at x_c = x0_j + v·t. Everything that depends on t only is evaluated in
+    the PreStep function at the END of the step (Exudyn passes that time; generalized-α evaluates the forces
+    there) and handed to the force function as numbers: the Hermite weights N_1..N_4 of x_c in its rail element
+    and the wheel-path height r(x_c). The force function itself is then a small expression of the coordinates
+    only, δ = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5 — symbolic (an Exudyn expression tree evaluated in
+    C++; 4× cheaper than one that also recomputes N(ξ(t))) or Python, identical equations.
+    """
+    x0 = np.asarray(x0, float)
+    n_w = len(x0)
+    le = fe.element_length
+    xs = fe.x_start
+    xn = np.asarray(fe.x_nodes)
+    n_el = fe.n_elements
+    rail = h.rail_nodes
+    wn = h.wheel_nodes
+    px, pz = np.asarray(path.x), np.asarray(path.z)
+
+    def element_of(xc):
+        return np.clip(((xc - xs) * (1.0 / le)).astype(int), 0, n_el - 1)
+
+    e_cur = element_of(x0)
+    state = dict(N=np.zeros((n_w, 4)), r=np.zeros(n_w), retargets=0, prestep=0, signal=True,
+                 jacobian_every=8, since=0, time=0.0)
+
+    def kinematics(t):
+        """Hermite weights and wheel-path height of every contact point at time t (numpy)."""
+        xc = x0 + speed * t
+        e = element_of(xc)
+        xi = (xc - xn[e]) * (1.0 / le)
+        xi2 = xi * xi
+        xi3 = xi2 * xi
+        N = np.column_stack([1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)])
+        r = np.interp(xc, px, pz)              # holds the end values outside the table
+        return e, N, r
+
+    _, state["N"], state["r"] = kinematics(0.0)
+    prefix = f"railvib{next(_uid)}_{os.getpid()}_"
+    esym = exu.symbolic
+    V = esym.variables
+    names = [[f"{prefix}w{j}n{i}" for i in range(4)] + [f"{prefix}w{j}r"] for j in range(n_w)]
+
+    r_last = [None] * n_w
+
+    def publish():
+        if mode == "symbolic":
+            vset = V.Set
+            for nm, Nj, rj, j in zip(names, state["N"].tolist(), state["r"].tolist(), range(n_w)):
+                vset(nm[0], Nj[0])
+                vset(nm[1], Nj[1])
+                vset(nm[2], Nj[2])
+                vset(nm[3], Nj[3])
+                if rj != r_last[j]:              # the path height changes only on the defect
+                    vset(nm[4], rj)
+                    r_last[j] = rj
+
+    publish()
+    zero6 = _empty_container(6)
+    h.keep.append(zero6)
+    ka = float(k_axle)
+
+    def make_symbolic(j):
+        nm = names[j]
+
+        def force(mbs_, t, itemNumber, q, q_t):
+            q.SetVector([0.0] * 6)      # the recorder passes size-0 vectors (trap 2)
+            q_t.SetVector([0.0] * 6)
+            n1, n2, n3, n4, r = (V.Get(nm[0]), V.Get(nm[1]), V.Get(nm[2]), V.Get(nm[3]), V.Get(nm[4]))
+            delta = n1 * q[0] + n2 * q[1] + n3 * q[2] + n4 * q[3] + r - q[5]
+            dp = esym.max(delta, esym.Real(0.0))
+            F = ka * dp * esym.sqrt(dp)
+            return [-F * n1, -F * n2, -F * n3, -F * n4, esym.Real(0.0), F]
+        return force
+
+    def make_python(j):
+        def force(mbs_, t, itemNumber, q, q_t):
+            n1, n2, n3, n4 = state["N"][j]
+            delta = n1 * q[0] + n2 * q[1] + n3 * q[2] + n4 * q[3] + state["r"][j] - q[5]
+            F = ka * delta * np.sqrt(delta) if delta > 0 else 0.0
+            return [-F * n1, -F * n2, -F * n3, -F * n4, 0.0, F]
+        return force
+
+    for j in range(n_w):
+        nodes = [rail[e_cur[j]], rail[e_cur[j] + 1], wn[j]]
+        vis = ei.VObjectGenericODE2(show=False)
+        if mode == "symbolic":
+            oc = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero6, visualization=vis))
+            uf = CreateSymbolicUserFunction(mbs, make_symbolic(j), "forceUserFunction", oc)
+            mbs.SetObjectParameter(oc, "forceUserFunction", uf)
+        else:
+            uf = make_python(j)
+            oc = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero6, forceUserFunction=uf,
+                                                    visualization=vis))
+        h.keep.append(uf)                        # keep the (expression tree of the) user function alive
+        h.contact_objects.append(int(oc))
+
+    def pre_step(mbs_, t):
+        # t is already the END of the step (Exudyn's convention), where generalized-α evaluates the forces
+        state["prestep"] += 1
+        state["time"] = t
+        e_new, state["N"], state["r"] = kinematics(t)
+        changed = np.nonzero(e_new != e_cur)[0]
+        for j in changed:
+            e_cur[j] = e_new[j]
+            mbs_.SetObjectParameter(h.contact_objects[j], "nodeNumbers", [rail[e_cur[j]], rail[e_cur[j] + 1], wn[j]])
+        publish()
+        if changed.size:
+            mbs_.AssembleLTGLists()              # new nodeNumbers take effect only after this (trap 3)
+            state["retargets"] += 1
+        # The contact Jacobian drifts as the contact points move along their elements, not only when they change
+        # element: refresh it every `jacobian_every` steps (0: on every element change, as in the prototype).
+        # The Newton residual is exact either way; the Jacobian only sets the convergence rate.
+        state["since"] += 1
+        m = state["jacobian_every"]
+        if state["signal"] and ((m > 0 and state["since"] >= m) or (m == 0 and changed.size)):
+            mbs_.solverSignalJacobianUpdate = True
+            state["since"] = 0
+        return True
+
+    h.keep.append(pre_step)
+    mbs.SetPreStepUserFunction(pre_step)
+    h.stats = state
+    for oc in h.contact_objects:
+        h.contact_sensors.append(int(mbs.AddSensor(ei.SensorBody(bodyNumber=oc, storeInternal=True,
+                                                                 outputVariableType=exu.OutputVariableType.Force))))
+    for n in wn:
+        h.wheel_sensors.append(int(mbs.AddSensor(ei.SensorNode(nodeNumber=n, storeInternal=True,
+                                                               outputVariableType=exu.OutputVariableType.Coordinates))))
+
+
+# ----------------------------------------------------------------------------------------------- build
+def build_exudyn(vehicle, fe, path, mbs, *, lay, state, u0, speed: float, k_axle: float,
+                 contact_mode: str = "symbolic", visual: bool = True, visual_scale: float = 300.0) -> Handles:
+    """Build the coupled vehicle–track–contact system in ``mbs`` (not yet assembled).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    fe : railvib.track.TrackFE
+    path : railvib.defects.WheelPath
+    mbs : exudyn MainSystem
+    lay : railvib.vehicle.Layout
+        Body positions at t = 0.
+    state : railvib.vehicle.StaticState
+        Static equilibrium of the vehicle (initial coordinates).
+    u0 : ndarray, shape (fe.n_dof,)
+        Static track displacements (initial coordinates).
+    speed : float
+        Train speed [m/s].
+    k_axle : float
+        Contact constant of one wheelset [N/m^1.5].
+    contact_mode : {'symbolic', 'python'}
+    visual : bool
+        Add graphics (for the viewer and frames).
+    visual_scale : float
+        Magnification of the rail deflection in the graphics.
+
+    Returns
+    -------
+    Handles
+    """
+    if contact_mode not in ("symbolic", "python"):
+        raise InputError("allowed: 'symbolic', 'python'", key="contact_mode", value=contact_mode)
+    h = Handles(contact_mode=contact_mode)
+    h.visual["marks"] = [(float(path.start), float(path.end))]
+    h.visual["car_lengths"] = [float(c.length) for c in vehicle.cars]
+    veh = add_vehicle(mbs, vehicle, lay, state, speed, visual=visual)
+    for k, v in veh.items():
+        setattr(h, k, v)
+    h.static = dict(primary_force=np.asarray(state.primary_force), secondary_force=np.asarray(state.secondary_force),
+                    axle_load=np.asarray(state.axle_load))
+    _add_track(mbs, fe, u0, h, visual, visual_scale)
+    _add_contacts(mbs, fe, path, lay.wheel_x, speed, k_axle, h, contact_mode)
+    return h
+
+
+# ----------------------------------------------------------------------------------------------- hook
+def call_hook(spec: str, mbs, handles: Handles, vehicle, base_dir: str | os.PathLike | None = None):
+    """Call a user hook ``'path/to/file.py:function'`` or ``'package.module:function'``.
+
+    A file path is taken relative to ``base_dir`` (the vehicle YAML's folder), else the working directory.
+    The function is called as ``function(mbs, handles, vehicle)`` after railvib built the system and before it
+    is assembled; it may add or replace Exudyn items.
+    """
+    if not isinstance(spec, str) or ":" not in spec:
+        raise InputError("expected 'file.py:function' or 'module:function'", key="hook", value=spec)
+    target, func = spec.rsplit(":", 1)
+    if target.endswith(".py"):
+        cands = [Path(target)] if Path(target).is_absolute() else \
+            [Path(base_dir) / target] * (base_dir is not None) + [Path.cwd() / target]
+        file = next((c for c in cands if c.is_file()), None)
+        if file is None:
+            raise InputError(f"hook file not found (looked in {', '.join(str(c.parent) for c in cands)})",
+                             key="hook", value=spec)
+        name = f"railvib_hook_{abs(hash(str(file.resolve())))}"
+        mspec = importlib.util.spec_from_file_location(name, file)
+        module = importlib.util.module_from_spec(mspec)
+        sys.modules[name] = module
+        mspec.loader.exec_module(module)
+    else:
+        try:
+            module = importlib.import_module(target)
+        except ImportError as e:
+            raise InputError(f"cannot import hook module ({e})", key="hook", value=spec) from None
+    fn = getattr(module, func, None)
+    if not callable(fn):
+        raise InputError(f"hook function {func!r} not found in {target}", key="hook", value=spec)
+    return fn(mbs, handles, vehicle)
+
+
+# ----------------------------------------------------------------------------------------------- solve
+def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spectral_radius: float = 0.8,
+          newton_tolerance: float = 1e-4, solution_file: str | None = None, solution_period: float = 0.01,
+          verbose: int = 0, solver_options: dict | None = None, next_segment=None) -> dict:
+    """Assemble and run Exudyn's generalized-α solver; return stored sensor data as numpy arrays.
+
+    Without ``next_segment`` one run from 0 to ``t_end`` with step ``dt``. With it, the run is split into
+    segments of different step sizes: ``next_segment(t, force)`` gets the time reached and the contact forces
+    stored so far (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance])`` or None to
+    stop. Each segment
+    restarts Exudyn's solver from the end state of the previous one (initial accelerations recomputed from the
+    equations of motion), so a fine step can be used only where the wheels hit the defect. Segment ends must lie
+    on the output grid.
+
+    ``solver_options`` sets further Exudyn simulation settings by dotted name, e.g.
+    ``{"timeIntegration.newton.maxIterations": 30}``.
+
+    Returns
+    -------
+    dict with ``t`` (n_t,), ``force`` (n_t, n_w) contact forces [N] (compression positive),
+    ``wheel_y`` (n_t, n_w) [m], ``wall_time_s``, ``cpu_time_s``, ``steps``, ``newton_iterations``,
+    ``jacobian_updates``, ``retargets``, ``ode2_coordinates``, ``segments`` [(t0, t1, dt), ...].
+    """
+    mbs.Assemble()
+    if next_segment is None:
+        plan = iter([(t_end, dt)])
+        next_segment = lambda t, f: next(plan, None)  # noqa: E731
+    ts, fs, ws = [], [], []
+    stats = dict(steps=0, newton=0, jac=0)
+    segments = []
+    t_now = 0.0
+    wall = cpu = 0.0
+    first = True
+    while True:
+        seg = next_segment(t_now, np.concatenate(fs) if fs else np.zeros((0, len(h.contact_sensors))))
+        if seg is None:
+            break
+        t1, dt_k = seg[0], seg[1]
+        tol_k = seg[2] if len(seg) > 2 else newton_tolerance
+        n_steps = int(round((t1 - t_now) / dt_k))
+        if n_steps < 1:
+            break
+        ss = _settings(dt_k, n_steps, t_now, output_period, spectral_radius, tol_k, verbose,
+                       solution_file, solution_period, append=not first, solver_options=solver_options)
+        h.stats["dt"] = dt_k
+        t0, c0 = time.perf_counter(), time.process_time()
+        try:
+            if not verbose:
+                # Exudyn prints warnings to stdout (e.g. about the PreStep function's allocations): keep stdout
+                # clean for JSON output; failures still raise
+                _console(False)
+            ok = mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha, storeSolver=True,
+                                  updateInitialValues=True)
+        finally:
+            _console(True)
+        wall += time.perf_counter() - t0
+        cpu += time.process_time() - c0
+        if not ok:
+            raise RuntimeError(f"Exudyn's solver did not converge (segment {t_now:g}-{t1:g} s, dt = {dt_k:g} s)")
+        it = mbs.sys["dynamicSolver"].it
+        stats["steps"] += int(it.currentStepIndex)
+        stats["newton"] += int(it.newtonStepsCount)
+        stats["jac"] += int(it.newtonJacobiCount)
+        data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
+        wdat = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.wheel_sensors]
+        tk = data[0][:, 0]
+        # a restart may or may not store its initial sample again: keep only samples after the previous end
+        k0 = 0 if first else int(np.searchsorted(tk, ts[-1][-1] + 0.5 * output_period))
+        ts.append(tk[k0:])
+        fs.append(np.column_stack([0.0 - d[k0:, 6] for d in data]))   # generalized force on y_wheel is −F
+        ws.append(np.column_stack([d[k0:, 2] for d in wdat]))
+        segments.append((t_now, float(n_steps * dt_k + t_now), dt_k))
+        t_now = t_now + n_steps * dt_k
+        first = False
+    return dict(t=np.concatenate(ts), force=np.concatenate(fs), wheel_y=np.concatenate(ws), wall_time_s=wall,
+                cpu_time_s=cpu, steps=stats["steps"], newton_iterations=stats["newton"],
+                jacobian_updates=stats["jac"], retargets=int(h.stats.get("retargets", 0)),
+                ode2_coordinates=int(mbs.systemData.ODE2Size()), segments=segments)
+
+
+def _console(flag: bool) -> None:
+    cfg = getattr(exu, "config", None)
+    if cfg is not None and hasattr(cfg, "printToConsole"):
+        cfg.printToConsole = flag
+    else:                                   # older Exudyn
+        exu.SetWriteToConsole(flag)
+
+
+def _settings(dt, n_steps, t_start, output_period, spectral_radius, newton_tolerance, verbose, solution_file,
+              solution_period, append, solver_options):
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.numberOfSteps = n_steps
+    ti.startTime = t_start
+    ti.endTime = t_start + n_steps * dt
+    ti.verboseMode = verbose
+    ti.newton.useModifiedNewton = True
+    ti.newton.relativeTolerance = newton_tolerance
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    # Reuse the sparse LU analysis while the number of non-zeros stays the same (the contact elements only shift
+    # along the rail); the residual is exact, so an outdated ordering could only slow Newton down.
+    ss.linearSolver.reuseAnalyzedPattern = True
+    ss.parallel.numberOfThreads = 1
+    ss.show.computationTime = False
+    ss.show.statistics = False
+    # a multiple of dt (trap 4); a hair shorter so that rounding of the segment start times cannot skip a sample
+    ss.solution.sensors.writePeriod = output_period * (1.0 - 1e-9)
+    ss.solution.file.write = solution_file is not None
+    if solution_file is not None:
+        ss.solution.file.name = str(solution_file)
+        ss.solution.file.binary = False
+        ss.solution.file.writePeriod = solution_period
+        ss.solution.file.append = bool(append)
+        ss.solution.file.writeInitialValues = not append
+        ss.solution.file.export.velocities = False
+        ss.solution.file.export.accelerations = False
+    for key, val in (solver_options or {}).items():
+        obj = ss
+        *parts, last = key.split(".")
+        for p in parts:
+            obj = getattr(obj, p)
+        if not hasattr(obj, last):
+            raise InputError("unknown Exudyn simulation setting", key=f"solver_options.{key}")
+        setattr(obj, last, val)
+    return ss
+
+
+def load_solution(path: str) -> dict:
+    """Read an Exudyn solution file (written by :func:`solve`)."""
+    from exudyn.utilities import LoadSolutionFile
+    return LoadSolutionFile(str(path), verbose=False)
+
+
+# ----------------------------------------------------------------------------------------------- viewing
+def _visual_settings(SC, size=(1200, 400)):
+    vs = SC.visualizationSettings
+    vs.general.autoFitScene = False
+    try:                                    # 1.13 names
+        vs.view0.scene.drawCoordinateSystem = False
+        vs.view0.scene.drawWorldBasis = False
+    except AttributeError:
+        vs.general.drawCoordinateSystem = False
+        vs.general.drawWorldBasis = False
+    for obj, name in ((vs.general, "showSolverInformation"), (vs.general, "showSolverTime")):
+        setattr(obj, name, False)
+    try:                                    # 1.13 moved it to the view
+        vs.view0.window.showComputationInfo = False
+    except AttributeError:
+        vs.general.showComputationInfo = False
+    vs.nodes.show = False
+    vs.markers.show = False
+    vs.loads.show = False
+    vs.sensors.show = False
+    vs.connectors.show = False
+    try:
+        vs.view0.window.renderWindowSize = list(size)
+    except AttributeError:      # older naming
+        vs.window.renderWindowSize = list(size)
+
+
+def start_viewer(SC, mbs, solution) -> None:
+    """Interactive replay in Exudyn's SolutionViewer (only call where a display exists)."""
+    _visual_settings(SC)
+    SC.renderer.Start()
+    try:
+        mbs.SolutionViewer(solution)
+    finally:
+        SC.renderer.Stop()
+
+
+def raytrace_frames(SC, mbs, h: Handles, solution, rows, out_dir, *, follow, size=(1200, 400),
+                    view_width: float = 40.0) -> list:
+    """Render stored solution rows to PNG with Exudyn's software raytracer (no display, no OpenGL).
+
+    Parameters
+    ----------
+    follow : callable
+        t -> x of the camera centre [m].
+    view_width : float
+        Visible length of track [m].
+    """
+    from PIL import Image, ImageDraw
+    from exudyn.utilities import SetSolutionState
+    _visual_settings(SC, size)
+    out = Path(out_dir)
+    files = []
+    height = view_width * size[1] / size[0]
+    # the first image initialises the render state from the settings and ignores the view: render one first
+    SC.renderer.RedrawAndGetImage(useRaytracer=True)
+    for i, row in enumerate(rows):
+        # without a window the raytracer draws the Current configuration: set both
+        SetSolutionState(mbs, solution, row, exu.ConfigurationType.Current)
+        SetSolutionState(mbs, solution, row, exu.ConfigurationType.Visualization, sendRedrawSignal=True)
+        t = float(solution["data"][row][0])
+        mbs.systemData.SetTime(t, exu.ConfigurationType.Visualization)
+        SC.renderer.SendRedrawSignal()
+        SC.renderer.SetModelView(zoom=0.5 * height, rotationVector=[0, 0, 0], centerPoint=[float(follow(t)), 1.5, 0])
+        img = SC.renderer.RedrawAndGetImage(useRaytracer=True)
+        img = np.asarray(img, dtype=np.uint8)
+        if img.ndim != 3 or img.size == 0 or img.std() == 0:
+            raise RuntimeError("the raytracer returned an empty image")
+        fn = out / f"frame_{i:04d}.png"
+        im = Image.fromarray(img)
+        ImageDraw.Draw(im).text((10, 10), f"t = {t:.3f} s    rail deflection x{h.visual.get('scale', 1):g}",
+                                fill=(0, 0, 0))
+        im.save(fn)
+        files.append(fn)
+    return files
+
+
+def frame_geometry(mbs, h: Handles, solution, rows, prep, wheel_radius: float | None = None) -> list:
+    """Positions of bodies, wheels and rail per stored row (for the matplotlib fallback renderer)."""
+    data = np.asarray(solution["data"])
+    fe = prep["fe"]
+    R = float(wheel_radius or 0.46)
+    rail_idx = np.array([mbs.GetNodeODE2Index(n) for n in h.rail_nodes])
+
+    def node_q(row, n, k):
+        i0 = mbs.GetNodeODE2Index(n)
+        return data[row, 1 + i0:1 + i0 + k]
+
+    def ref(n):
+        return np.asarray(mbs.GetNodeParameter(n, "referenceCoordinates"), float)
+
+    frames = []
+    for row in rows:
+        t = float(data[row, 0])
+        w = data[row, 1 + rail_idx]
+        bodies = []
+        for i, nC in enumerate(h.body_nodes):
+            q = ref(nC) + node_q(row, nC, 3)
+            L = h.visual.get("car_lengths", [26.0] * len(h.body_nodes))[i]
+            bodies.append((q[0], q[1] + 0.4, q[2], 0.98 * L, 2.8, (0.2, 0.45, 0.8)))
+            for nB in h.bogie_nodes[i]:
+                qb = ref(nB) + node_q(row, nB, 3)
+                bodies.append((qb[0], qb[1], qb[2], 3.4, 0.35, (0.35, 0.35, 0.35)))
+        wheels = []
+        for nW in h.wheel_nodes:
+            qw = ref(nW) + node_q(row, nW, 2)
+            wheels.append((qw[0], qw[1], R))
+        frames.append(dict(t=t, rail_x=np.asarray(fe.x_nodes), rail_w=w, bodies=bodies, wheels=wheels,
+                           support_x=np.asarray(fe.support_x), defect_x=prep["path"].start,
+                           view_x=prep["path"].start))
+    return frames
+
+
+# ----------------------------------------------------------------------------------------------- track alone
+def track_load_response(fe, node: int, force, t_end: float, dt: float, *, spectral_radius: float = 0.8,
+                        newton_tolerance: float = 1e-8) -> dict:
+    """Integrate the track FE alone in Exudyn under a vertical force history on one rail node.
+
+    Used to check the time-domain track against a frequency-domain solve of the same matrices.
+
+    Parameters
+    ----------
+    fe : railvib.track.TrackFE
+    node : int
+        Rail node index that carries the load (its w coordinate).
+    force : callable
+        t [s] -> upward force [N].
+    t_end, dt : float
+        Duration and time step [s]; the rail w of every node is stored every step.
+
+    Returns
+    -------
+    dict with ``t`` (n_t,), ``w`` (n_t, n_nodes) rail displacements [m], ``newton_iterations``.
+    """
+    SC, mbs = new_system()
+    h = Handles()
+    _add_track(mbs, fe, np.zeros(fe.n_dof), h, False, 1.0)
+    mk = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=h.rail_nodes[int(node)], coordinate=0))
+
+    def load(mbs_, t, load_value):
+        return float(force(t))
+
+    h.keep.append(load)
+    mbs.AddLoad(ei.LoadCoordinate(markerNumber=mk, load=1.0, loadUserFunction=load))
+    sens = [mbs.AddSensor(ei.SensorNode(nodeNumber=n, storeInternal=True,
+                                        outputVariableType=exu.OutputVariableType.Coordinates))
+            for n in h.rail_nodes]
+    mbs.Assemble()
+    ss = exu.SimulationSettings()
+    n_steps = int(round(t_end / dt))
+    ss.timeIntegration.numberOfSteps = n_steps
+    ss.timeIntegration.endTime = n_steps * dt
+    ss.timeIntegration.verboseMode = 0
+    ss.timeIntegration.newton.useModifiedNewton = True
+    ss.timeIntegration.newton.relativeTolerance = newton_tolerance
+    ss.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ss.solution.sensors.writePeriod = dt
+    ss.solution.file.write = False
+    ss.show.computationTime = False
+    ss.parallel.numberOfThreads = 1
+    mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha, storeSolver=True)
+    d = [np.asarray(mbs.GetSensorStoredData(s)) for s in sens]
+    return dict(t=d[0][:, 0], w=np.column_stack([x[:, 1] for x in d]),
+                newton_iterations=int(mbs.sys["dynamicSolver"].it.newtonStepsCount))

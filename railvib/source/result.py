@@ -1,0 +1,196 @@
+"""The source model's result: wheel–rail contact forces of every wheelset, and their force densities."""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from railvib.errors import InputError
+
+__all__ = ["SourceResult"]
+
+RESULT_FILE = "source_result.npz"
+
+
+@dataclass(frozen=True)
+class SourceResult:
+    """Contact forces of a train passing a defect (output of :func:`railvib.source.simulate`).
+
+    Coordinates: x along the track in the running direction, in the study's coordinate system (the defect starts
+    at ``defect_position``). Wheelset k is at x0[k] + speed·t. Wheelsets are numbered front to rear.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n_t,)
+        Sample times [s], uniform from 0.
+    x0 : ndarray, shape (n_w,)
+        Wheelset positions at t = 0 [m].
+    force : ndarray, shape (n_t, n_w)
+        Wheel–rail contact force of each wheelset (both wheels together) [N], compression positive.
+    static_load : ndarray, shape (n_w,)
+        Static wheelset load (m_c/4 + m_b/2 + m_w)·g [N].
+    defect_position : float
+        Defect start [m].
+    speed : float
+        Train speed [m/s].
+    wheel_y : ndarray, shape (n_t, n_w)
+        Vertical wheelset displacement from the unloaded reference [m], up positive.
+    t_hit : ndarray, shape (n_w,)
+        Time at which each wheelset reaches the defect start, (defect_position − x0)/speed [s].
+    path_x, path_z : ndarray, shape (n_p,)
+        The wheel path actually followed over the defect (envelope of the wheel circle) [m].
+    meta : dict
+        JSON-able run information: wall time, DOFs, Newton iterations, settings, CLM parameters and fit quality.
+    """
+
+    t: np.ndarray
+    x0: np.ndarray
+    force: np.ndarray
+    static_load: np.ndarray
+    defect_position: float
+    speed: float
+    wheel_y: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    t_hit: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    path_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    path_z: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    meta: dict = field(default_factory=dict)
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheelsets."""
+        return int(self.force.shape[1])
+
+    @property
+    def dt(self) -> float:
+        """Sample interval [s]."""
+        return float(self.t[1] - self.t[0])
+
+    @property
+    def dynamic_force(self) -> np.ndarray:
+        """force − static_load [N], shape (n_t, n_w)."""
+        return self.force - self.static_load[None, :]
+
+    @property
+    def peak_force(self) -> np.ndarray:
+        """Largest contact force of each wheelset [N], shape (n_w,)."""
+        return self.force.max(axis=0)
+
+    @property
+    def min_force(self) -> np.ndarray:
+        """Smallest contact force of each wheelset [N], shape (n_w,)."""
+        return self.force.min(axis=0)
+
+    @property
+    def contact_lost(self) -> np.ndarray:
+        """True where a wheelset left the rail (force exactly 0 at some sample), shape (n_w,)."""
+        return self.min_force <= 0.0
+
+    def position(self) -> np.ndarray:
+        """Wheelset positions x0 + v·t [m], shape (n_t, n_w)."""
+        return self.x0[None, :] + self.speed * self.t[:, None]
+
+    def force_density(self, freqs_hz, reference: str = "arrival") -> np.ndarray:
+        """Spectrum of the dynamic force of every wheelset.
+
+        Fourier convention (time factor e^{+iωt}): ĝ(ω) = ∫ g(t) e^{−iωt} dt, evaluated as the Riemann sum over
+        the record, g = force − static_load (zero outside the record). With ``reference='arrival'`` (default)
+        time is counted from each wheelset's arrival at the defect, t − t_hit[k], so wheelset k's spectrum in
+        absolute time is e^{−iω·t_hit[k]}·ĝ_k(ω); with ``reference='t0'`` time is counted from t = 0.
+
+        Parameters
+        ----------
+        freqs_hz : array_like, shape (n_f,)
+            Frequencies [Hz].
+        reference : {'arrival', 't0'}
+
+        Returns
+        -------
+        ndarray, complex, shape (n_f, n_w)
+            Force density [N/Hz = N·s].
+        """
+        if reference not in ("arrival", "t0"):
+            raise InputError("allowed: 'arrival', 't0'", key="reference", value=reference)
+        f = np.atleast_1d(np.asarray(freqs_hz, float))
+        g = self.dynamic_force
+        dt = self.dt
+        n_t = len(self.t)
+        tau = self.t_hit if reference == "arrival" else np.zeros(self.n_wheels)
+        out = None
+        # fast path: frequencies on a grid k/(N dt) with N >= n_t -> one zero-padded FFT gives them exactly
+        if f.size > 1 and np.all(f >= 0):
+            df = np.min(np.diff(np.unique(f))) if np.unique(f).size > 1 else f.max()
+            N = int(round(1.0 / (df * dt))) if df > 0 else 0
+            if n_t <= N <= max(8 * n_t, 1 << 16):     # else the padding costs more than a direct sum
+                k = f * N * dt
+                if np.allclose(k, np.round(k), atol=1e-6) and np.max(k) <= N // 2:
+                    G = np.fft.rfft(g, n=N, axis=0)
+                    out = G[np.round(k).astype(int)] * dt * np.exp(-2j * np.pi * f[:, None] * self.t[0])
+        if out is None:
+            out = np.empty((f.size, self.n_wheels), complex)
+            for i in range(0, f.size, 128):
+                fi = f[i:i + 128]
+                E = np.exp(-2j * np.pi * fi[:, None] * self.t[None, :])
+                out[i:i + 128] = (E @ g) * dt
+        return out * np.exp(2j * np.pi * f[:, None] * tau[None, :])
+
+    def summary(self) -> dict:
+        """JSON-able summary: per wheelset static load, peak and minimum force, loss of contact; run info."""
+        m = self.meta
+        wheels = [dict(index=k, x0_m=float(self.x0[k]), t_hit_s=float(self.t_hit[k]) if self.t_hit.size else None,
+                       static_load_n=float(self.static_load[k]), peak_force_n=float(self.peak_force[k]),
+                       min_force_n=float(self.min_force[k]), contact_lost=bool(self.contact_lost[k]),
+                       dynamic_amplification=float(self.peak_force[k] / self.static_load[k]))
+                  for k in range(self.n_wheels)]
+        return dict(wheelsets=wheels, speed_m_s=float(self.speed), speed_kmh=float(self.speed * 3.6),
+                    defect_position_m=float(self.defect_position),
+                    wall_time_s=m.get("wall_time_s"), simulated_time_s=float(self.t[-1] - self.t[0]),
+                    output_rate_hz=float(1.0 / self.dt), dofs=m.get("dofs"),
+                    newton_iterations_per_step=m.get("newton_iterations_per_step"),
+                    clm=m.get("clm"), clm_fit=m.get("clm_fit"))
+
+    # ------------------------------------------------------------------ persistence
+    def save(self, directory) -> Path:
+        """Write the result to ``directory/source_result.npz`` (atomically: temp file then os.replace)."""
+        d = Path(directory)
+        d.mkdir(parents=True, exist_ok=True)
+        arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self) if f.name != "meta"}
+        arrays["meta_json"] = np.array(json.dumps(self.meta, default=_json_default))
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".source_result_", suffix=".npz")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez_compressed(fh, **arrays)
+            os.chmod(tmp, 0o644)                   # mkstemp creates 0600
+            os.replace(tmp, d / RESULT_FILE)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        return d / RESULT_FILE
+
+    @classmethod
+    def load(cls, directory) -> "SourceResult":
+        """Read a result written by :meth:`save` (``directory`` or the .npz file itself)."""
+        p = Path(directory)
+        if p.is_dir():
+            p = p / RESULT_FILE
+        if not p.is_file():
+            raise InputError("no source result here (expected source_result.npz)", value=str(p))
+        with np.load(p, allow_pickle=False) as z:
+            kw = {f.name: z[f.name] for f in fields(cls) if f.name != "meta" and f.name in z.files}
+            meta = json.loads(str(z["meta_json"])) if "meta_json" in z.files else {}
+        kw["defect_position"] = float(kw["defect_position"])
+        kw["speed"] = float(kw["speed"])
+        return cls(meta=meta, **kw)
+
+
+def _json_default(x):
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(f"not JSON serialisable: {type(x)}")

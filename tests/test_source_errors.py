@@ -1,0 +1,43 @@
+"""The source model rejects bad cases with one clear InputError."""
+import pytest
+
+import railvib
+from railvib.errors import InputError
+from railvib.models.defect import Defect
+from railvib.source import prepare
+
+VEH = railvib.load("vehicles/single_car")
+TRACK = railvib.load("tracks/ballast")
+CLM = dict(m_f=775.0, k_f=3.58e7, d_f=2.7e5, k_c=6e7, d_c=0.0)
+D = Defect(name="np", type="negative_pulse", height=2e-3, length=0.5, position=0.0)
+
+
+@pytest.mark.parametrize("speed", [0.0, -20.0, float("nan")])
+def test_speed_must_be_positive(speed):
+    with pytest.raises(InputError, match="speed"):
+        prepare(VEH, TRACK, D, speed, clm=CLM)
+
+
+def test_time_step_too_coarse_for_output_rate():
+    with pytest.raises(InputError, match="too coarse"):
+        prepare(VEH, TRACK, D, 80.0, clm=CLM, dt=4e-4, output_rate_hz=5000.0)
+    with pytest.raises(InputError, match="whole multiple"):
+        prepare(VEH, TRACK, D, 80.0, clm=CLM, dt=1.5e-4, output_rate_hz=5000.0)
+
+
+def test_defect_that_no_wheel_reaches():
+    with pytest.raises(InputError, match="no wheel reaches the defect"):
+        prepare(VEH, TRACK, D, 80.0, clm=CLM, run_in=5.0, duration=0.1)
+
+
+def test_vehicle_geometry_must_close():
+    c = VEH.cars[0]
+    with pytest.raises(InputError, match="geometry does not close"):
+        c.replace(wheelbase=20.0)
+    with pytest.raises(InputError, match="geometry does not close"):
+        c.replace(bogie_centre_distance=25.0)
+
+
+def test_missing_soil_and_clm():
+    with pytest.raises(InputError, match="soil"):
+        prepare(VEH, TRACK, D, 80.0)
