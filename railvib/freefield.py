@@ -177,10 +177,11 @@ def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: 
     ky : ndarray (n_ky,) or (n_f, n_ky)
         Non-negative, increasing wavenumbers of the transfer function [rad/m], common or per frequency; H̃ is
         even in k_y and taken as zero beyond the last one (evanescent there).
-    h_tilde : ndarray (n_f, n_ky, n_x) complex
+    h_tilde : ndarray (n_f, n_ky, n_x) complex, or callable
         H̃(x, k_y, ω) [m²/N] on every frequency of ``freqs``: the wavenumber-domain transfer function (a point
-        load F δ(y) has f̃ = F). Blending H̃ across coarse frequencies at fixed k_y would smear the surface-wave
-        pole k_y = ω/C_R, so it must be solved on the whole grid.
+        load F δ(y) has f̃ = F); or a function ``h_tilde(j, k)`` returning H̃ at frequency index j and
+        wavenumbers k ≥ 0, shape (len(k), n_x), e.g. built on :meth:`TransferFunction.ky_spectrum` (then ``ky``
+        only bounds the wavenumbers: beyond its last value H̃ is taken as zero).
     x_index : ndarray (n_r,) int
         For each receiver, its column in ``h_tilde``.
     y : ndarray (n_r,)
@@ -210,7 +211,10 @@ def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: 
         keep = np.abs(kyj) <= kj[-1]
         if not keep.any():
             continue
-        hk = _interp_ky(kj, h_tilde[j][:, ux], kyj[keep])  # (n_keep, n_ux)
+        if callable(h_tilde):
+            hk = np.asarray(h_tilde(j, np.abs(kyj[keep])))[:, ux]
+        else:
+            hk = _interp_ky(kj, h_tilde[j][:, ux], kyj[keep])  # (n_keep, n_ux)
         phase = np.exp(-1j * kyj[keep][:, None, None] * dy[None, :, :])  # (n_keep, n_r, n_w)
         s = np.einsum("mw,mrw->mr", g_two[keep], phase)  # Σ_k ĝ_k e^{...}
         out[j] = np.einsum("mr,mr->r", hk[:, inv], s) * dw / (2 * np.pi * speed)
@@ -237,6 +241,9 @@ def quasi_static_spectra(freqs: np.ndarray, axle_loads: np.ndarray, wheel_y0: np
     ky = np.asarray(ky, dtype=float)
     h = np.empty((len(w), len(ux)), dtype=complex)
     for j in range(len(w)):
+        if callable(h_tilde):
+            h[j] = np.asarray(h_tilde(j, kq[j:j + 1]))[0, ux]
+            continue
         kj = ky if ky.ndim == 1 else ky[j]
         h[j] = _interp_ky(kj, h_tilde[j][:, ux], kq[j:j + 1])[0]
     dy = np.asarray(y, dtype=float)[:, None] - np.asarray(wheel_y0)[None, :]

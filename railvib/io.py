@@ -171,6 +171,8 @@ def load(path, expect: str | None = None):
         raise InputError(f"expected a {expect} model here", file=fname, key="kind", value=kind)
     if kind == "defect":
         data = _read_defect_profile(data, file, fname)
+    elif kind == "vehicle":
+        data = _resolve_hook(data, file)
     elif kind == "study":
         data = _resolve_study_refs(data, file, fname)
     return model_class(kind).from_dict(data, file=fname)
@@ -218,6 +220,18 @@ def _read_defect_profile(data: dict, file: Path, fname: str) -> dict:
         raise InputError("expected a file name", file=fname, key="profile_file", value=pf, has_value=True)
     p = Path(pf) if Path(pf).is_absolute() else file.parent / pf
     data["profile_x"], data["profile_z"] = read_profile_csv(p, fname)
+    return data
+
+
+def _resolve_hook(data: dict, file: Path) -> dict:
+    """Make a hook 'file.py:function' given relative to the YAML file absolute (a 'module:function' stays)."""
+    hook = data.get("hook")
+    if isinstance(hook, str) and ":" in hook:
+        target, func = hook.rsplit(":", 1)
+        if target.endswith(".py") and not Path(target).is_absolute():
+            cand = (file.parent / target).resolve()
+            if cand.is_file():
+                data["hook"] = f"{cand}:{func}"
     return data
 
 

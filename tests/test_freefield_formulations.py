@@ -125,3 +125,23 @@ def test_window_check():
     with pytest.raises(InputError, match="too short") as e:
         check_window(4.0, 0.2, 4.8, 50.0, 127.0)
     assert "df_hz" in str(e.value)
+
+
+def test_callable_transfer_equals_array_transfer():
+    v = 30.0
+    y0 = np.array([-20.0, -22.5])
+    y = np.array([0.0, 4.0])
+    g, _ = _wheel_forces(y0, v, 0.0)
+    fd = time_to_spectra(g, 2 * FMAX)[1]
+    H = h_tilde()
+
+    def h_of(j, k):
+        return kernel_ky(k)[:, None].astype(complex)
+
+    a = moving_load_spectra(FREQS, fd, y0, v, KY, H, np.zeros(2, int), y)
+    b = moving_load_spectra(FREQS, fd, y0, v, KY[-1:], h_of, np.zeros(2, int), y)
+    assert np.max(np.abs(a - b)) < 1e-6 * np.max(np.abs(a))
+    P = np.array([1e5, 1e5])
+    qa = quasi_static_spectra(FREQS, P, y0, v, KY, H, np.zeros(2, int), y)
+    qb = quasi_static_spectra(FREQS, P, y0, v, KY[-1:], h_of, np.zeros(2, int), y)
+    assert np.max(np.abs(qa - qb)) < 1e-6 * np.max(np.abs(qa))

@@ -240,3 +240,15 @@ def test_cli_models_lists_library():
     assert "vehicles/am96" in r.stdout and "soils/homogeneous" in r.stdout
     r = _cli("models", "--fields", "soil")
     assert "youngs_modulus" in r.stdout and "[Pa]" in r.stdout
+
+
+def test_vehicle_hook_file_resolves_relative_to_yaml(tmp_path):
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "myhook.py").write_text("def install(mbs, handles, vehicle):\n    pass\n")
+    text = (ROOT / "models/vehicles/single_car.yaml").read_text() + "hook: myhook.py:install\n"
+    p = tmp_path / "sub" / "v.yaml"
+    p.write_text(text)
+    v = railvib.load(p)
+    assert v.hook == f"{(tmp_path / 'sub' / 'myhook.py').resolve()}:install"
+    (tmp_path / "sub" / "v2.yaml").write_text(text.replace("myhook.py:install", "railvib.examples_hooks:install"))
+    assert railvib.load(tmp_path / "sub" / "v2.yaml").hook == "railvib.examples_hooks:install"

@@ -24,16 +24,30 @@ TRACK = Track(name="ballast", type="ballast", gauge=1.435,
 
 def test_foundation_impedance_hand_computed():
     # G = 100e6 / (2·1.35) = 37.037037e6 Pa; A = 4 m²: K = 3.4·G·2 = 251.85185e6 N/m,
-    # D = 1.6·√(37.037037e6·2000·4) = 1.6·544331.05 = 870929.69 N s/m
+    # D = 1.6·4·√(37.037037e6·2000) = 6.4·272165.53 = 1741859.4 N s/m (the dimensionally consistent reading of
+    # the paper's 1.6·√(GρA_f), see foundation_impedance)
     k, d = foundation_impedance(HOM, 4.0)
     assert k == pytest.approx(251.851852e6, rel=1e-8)
-    assert d == pytest.approx(870929.69, rel=1e-7)
+    assert d == pytest.approx(1741859.4, rel=1e-7)
     # uses the surface layer, not the half-space
     lay = Soil(name="l", layers=(HS.replace(youngs_modulus=27e6, thickness=2.0),), halfspace=HS)
     assert foundation_impedance(lay, 1.0)[0] == pytest.approx(3.4 * 10e6, rel=1e-12)
     for bad in (0.0, -2.0, float("nan")):
         with pytest.raises(InputError, match="area_m2"):
             foundation_impedance(HOM, bad)
+
+
+def test_foundation_impedance_is_lysmers_analogue():
+    # Lysmer: a rigid circular footing of radius r on a half-space has K = 4Gr/(1 − ν), C = 3.4r²√(Gρ)/(1 − ν).
+    # For the same area and ν = 0.35 both of railvib's values must lie within 4 % of them.
+    area = 2.25
+    r = (area / math.pi) ** 0.5
+    g, rho, nu = HOM.top.shear_modulus, HOM.top.density, HOM.top.poisson_ratio
+    k, d = foundation_impedance(HOM, area)
+    assert k / (4 * g * r / (1 - nu)) == pytest.approx(1.0, abs=0.04)
+    assert d / (3.4 * r ** 2 * (g * rho) ** 0.5 / (1 - nu)) == pytest.approx(1.0, abs=0.04)
+    # dimensions: doubling the footing area doubles the dashpot (a dashpot per unit area is ρ·C_La-like)
+    assert foundation_impedance(HOM, 2 * area)[1] == pytest.approx(2 * d, rel=1e-12)
 
 
 def test_gazetas_start_values():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import socket
 import subprocess
@@ -114,8 +115,11 @@ def dask_cluster(tmp_path):
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     log = open(tmp_path / "dask.log", "w")
+    # the scheduler and workers must import the same railvib as this test (a checkout need not be installed)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(Path(railvib.__file__).parents[1]),
+                                                         os.environ.get("PYTHONPATH", "")])}
     procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], stdout=log, stderr=log)]
+                               "--no-dashboard"], stdout=log, stderr=log, env=env)]
     try:
         from distributed import Client
         deadline = time.time() + 60
@@ -130,7 +134,7 @@ def dask_cluster(tmp_path):
         for _ in range(2):
             procs.append(subprocess.Popen([dask, "worker", addr, "--nworkers", "1", "--nthreads", "1",
                                            "--no-dashboard", "--local-directory", str(tmp_path / "w")],
-                                          stdout=log, stderr=log))
+                                          stdout=log, stderr=log, env=env))
         client.wait_for_workers(2, timeout=90)
         client.close()
         yield addr

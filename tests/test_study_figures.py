@@ -134,7 +134,8 @@ def test_figures_are_pngs(results, study):
              "all_apartment_8storey_at_20m_top_floor.png", "all_apartment_8storey_at_20m_spectrum.png",
              "all_office_4storey_at_20m_top_floor.png", "all_office_4storey_at_20m_spectrum.png",
              "all_buildings_spectrum.png", "all_buildings_octaves_rms.png",
-             f"source_{c1.id}.png"]  # only case 1 has a source
+             f"source_{c1.id}.png",  # only case 1 has a source
+             "modes_apartment_8storey.png", "modes_office_4storey.png"]  # the building module's mode plots
     assert sorted(names) == sorted(kinds)
     caps = dict((p.name, cap) for p, cap in figs)
     assert c2.id in caps["all_buildings_spectrum.png"]  # the comparison shows the negative pulse
@@ -290,7 +291,8 @@ def test_mode_plotter_is_called_with_model_and_modes(study, tmp_path, monkeypatc
     monkeypatch.setattr(pipeline, "building_modes", lambda m, fmax: f"modes:{m}:{fmax:g}")
     figs = figures._mode_figures(study, tmp_path)
     assert [p.name for p, _ in figs] == ["modes_apartment_8storey.png", "modes_office_4storey.png"]
-    assert calls[0][:2] == ("model:apartment_8storey@20m", "modes:model:apartment_8storey@20m:150")
+    fmax = pipeline._modes_fmax(study.grid)
+    assert calls[0][:2] == ("model:apartment_8storey@20m", f"modes:model:apartment_8storey@20m:{fmax:g}")
 
 
 def test_failing_mode_plotter_warns_and_keeps_going(study, tmp_path, monkeypatch):

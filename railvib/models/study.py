@@ -75,9 +75,13 @@ class SourceSettings(Model):
     """Numerical settings of the time-domain source model."""
 
     elements_per_bay: int = param("-", "rail finite elements per sleeper bay N_n", default=4, ge=1, le=32)
-    time_step: float = param("s", "integration time step", default=1e-4, gt=0, le=1e-2)
+    time_step: float = param("s", "integration time step away from the defect", default=2e-4, gt=0, le=1e-2)
+    impact_time_step: float = param("s", "integration time step while a wheelset passes the defect (impacts "
+                                    "last well under 1 ms)", default=2.5e-5, gt=0, le=1e-2)
+    contact: Literal["symbolic", "python"] = param("", "Exudyn contact user function: symbolic (C++) or Python",
+                                                   default="symbolic")
     output_rate: float = param("Hz", "sampling rate of the recorded contact forces", default=5000.0, ge=1000)
-    run_in: float = param("m", "distance the front wheel travels before it reaches the defect", default=5.0, gt=0)
+    run_in: float = param("m", "distance the front wheel travels before it reaches the defect", default=2.0, gt=0)
     track_length: float | None = param(
         "m", "length of the modelled track, which starts at x = 0 (null: long enough automatically)",
         default=None, gt=0)
@@ -90,6 +94,9 @@ class SourceSettings(Model):
         if abs(ratio - round(ratio)) > 1e-6 * ratio:
             raise InputError(f"1/output_rate = {1 / self.output_rate:g} s must be a whole multiple of the time "
                              f"step", key="time_step", value=self.time_step)
+        if self.impact_time_step > self.time_step:
+            raise InputError(f"must not exceed time_step = {self.time_step:g} s", key="impact_time_step",
+                             value=self.impact_time_step)
 
 
 @dataclass(frozen=True)

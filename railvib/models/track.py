@@ -85,6 +85,10 @@ class Slab(Model):
     width: float = param("m", "slab width (track–soil interface)", gt=0)
     loss_factor: float = param("-", "slab loss factor", default=0.02, ge=0, lt=1)
     support_spacing: float = param("m", "rail fastening spacing on the slab", default=0.65, gt=0)
+    torsional_stiffness: float | None = param("N m^2", "slab torsional stiffness G·J (2.5D model); null: 0",
+                                              default=None, gt=0)
+    rotational_inertia_per_length: float | None = param(
+        "kg m", "slab roll inertia per unit length; null: m·width²/12", default=None, gt=0)
 
 
 @dataclass(frozen=True)

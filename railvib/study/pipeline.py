@@ -56,9 +56,8 @@ def building_models(study_or_case) -> dict:
 def transfer_for(case_or_study, models: dict):
     """The track–soil transfer function of a study or case (disk-cached; computed once per study)."""
     from railvib import transfer
-    interpolate = case_or_study.formulation == "fixed_defect"
     return transfer.compute(case_or_study.track, case_or_study.soil, case_or_study.grid.freqs,
-                            receiver_distances(case_or_study, models), interpolate=interpolate, cache=True)
+                            receiver_distances(case_or_study, models), cache=True)
 
 
 def building_modes(model, fmax_hz: float):
@@ -77,13 +76,14 @@ def prepare(study, out: Path, say) -> None:
     for label, m in models.items():
         t0 = time.perf_counter()
         md = building_modes(m, _modes_fmax(study.grid))
-        say(f"building {label}: {len(md.frequencies)} modes up to {_modes_fmax(study.grid):g} Hz "
+        say(f"building {label}: {md.n_modes} modes up to {_modes_fmax(study.grid):g} Hz "
             f"({time.perf_counter() - t0:.1f} s)")
 
 
 def _modes_fmax(grid) -> float:
-    # modes well above the building range; the response beyond is quasi-static (rigid-body + springs)
-    return min(150.0, grid.fmax_hz)
+    # modes to 100 Hz cover the building range (W_m and KB weightings end at 80-100 Hz); above, the response
+    # keeps the quasi-static footing terms (residual vectors)
+    return min(100.0, grid.fmax_hz)
 
 
 # --------------------------------------------------------------------------------------------- metrics
@@ -117,8 +117,9 @@ def run_case(case, d: Path) -> dict:
     t0 = time.perf_counter()
     s = case.source
     src = source.simulate(case.vehicle, case.track, case.soil, case.defect, case.speed_kmh,
-                          n_per_bay=s.elements_per_bay, dt=s.time_step, output_rate_hz=s.output_rate,
-                          run_in=s.run_in, out_dir=d / "source")
+                          n_per_bay=s.elements_per_bay, dt=s.time_step, dt_impact=s.impact_time_step,
+                          output_rate_hz=s.output_rate, run_in=s.run_in, contact_mode=s.contact,
+                          out_dir=d / "source", hook_base=None)
     src.save(d / "source")
     times["source_s"] = time.perf_counter() - t0
 
@@ -179,9 +180,14 @@ def field_at(case, src, tf, points: np.ndarray):
     else:
         fd = src.force_density(freqs, reference="t0")
         y0 = np.asarray(src.x0, float) - case.defect.position
-        disp = freefield.moving_load_spectra(freqs, fd, y0, src.speed, tf.ky, tf.H, xi, points[:, 1])
+        k_max = np.array([float(np.nanmax(tf.ky))])
+
+        def h_of(j, k):  # H̃ at exactly the wavenumbers frequency j needs (interpolated at constant slowness)
+            return tf.ky_spectrum(k, freqs=freqs[j:j + 1])[0]
+
+        disp = freefield.moving_load_spectra(freqs, fd, y0, src.speed, k_max, h_of, xi, points[:, 1])
         if case.quasi_static:
-            disp = disp + freefield.quasi_static_spectra(freqs, src.static_load, y0, src.speed, tf.ky, tf.H, xi,
+            disp = disp + freefield.quasi_static_spectra(freqs, src.static_load, y0, src.speed, k_max, h_of, xi,
                                                          points[:, 1])
     return freefield.FreeField(freqs, points, disp, case.formulation)
 

@@ -1,0 +1,21 @@
+"""Path model: the 2.5D FE–BE track–soil transfer function (paper section 2.2.2, eq. 6 and 7).
+
+- :mod:`railvib.transfer.trackfe`: 2.5D FE of the track cross-section (M, C, K0 … K4; ballast and slab track);
+- :mod:`railvib.transfer.compute`: coupling to the soil stiffness K_s(k_y, ω) and the radiated field,
+  :func:`compute` → :class:`TransferFunction`;
+- :mod:`railvib.transfer.grids`: where k_y and frequency are sampled;
+- :mod:`railvib.transfer.cache`: the disk cache; :mod:`railvib.transfer.output`, :mod:`railvib.transfer.plot`:
+  files and figures; :mod:`railvib.transfer.bench`: :func:`bench_transfer`.
+"""
+from __future__ import annotations
+
+from railvib.transfer.compute import SpringBed, TransferFunction, compute, ky_transform
+from railvib.transfer.output import write_outputs
+
+__all__ = ["compute", "TransferFunction", "SpringBed", "ky_transform", "write_outputs", "bench_transfer"]
+
+
+def bench_transfer(repeat: int = 3, **kw) -> dict:
+    """Benchmark of the transfer function (see :func:`railvib.transfer.bench.bench_transfer`)."""
+    from railvib.transfer.bench import bench_transfer as _b
+    return _b(repeat=repeat, **kw)

@@ -27,7 +27,9 @@ ballast track  ``[u_r1, u_r2, u_sl, β_sl, w_1 … w_N]``
     the ballast columns do not couple sideways), so K_s enters unchanged on the w DOFs.
 slab track  ``[u_r1, u_r2, u_slab, β_slab]``
     the slab is rigid in the cross-section and rests directly on the soil: w = Φ q, K_s → Φᵀ K_s Φ with
-    Φ_j = [1, x_j].
+    Φ_j = [1, x_j]. Its bending is EI(1 + iη) (K4); its roll inertia is ``slab.rotational_inertia_per_length`` and its
+    torsional stiffness GJ (K2 = −GJ) ``slab.torsional_stiffness`` if the model has those fields (it has not
+    yet: then m w²/12 of a thin plate and GJ = 0, the roll being resisted by the soil and the rails only).
 
 Rails are Euler–Bernoulli beams (EI(1 + iη), hysteretic), pads continuous springs/dampers (per rail half of
 the both-rails value per length, Table 2), the sleeper a distributed mass m̄ with roll inertia
@@ -42,7 +44,8 @@ import numpy as np
 
 from railvib.errors import InputError
 
-__all__ = ["TrackFE", "assemble", "interface_nodes", "load_vector", "dynamic_stiffness", "solve"]
+__all__ = ["TrackFE", "assemble", "interface_nodes", "load_vector", "dynamic_stiffness", "solve", "solve_flexibility",
+           "toeplitz_rows"]
 
 LoadCase = Literal["both", "near", "far"]
 
@@ -167,7 +170,6 @@ def assemble(track, n_elements: int = 8, *, ballast_mass: Literal["consistent", 
         M[3, 3] += J_s
         bal = track.ballast
         kb, cb, mb = bal.stiffness_per_length, bal.damping_per_length, bal.mass_per_length
-        h = b / n_elements
         # ∫ over the block of [1, x]ᵀ[1, x] (top field) and of [1, x]ᵀ N_j (top × bottom element j), per width
         top_top = np.array([[1.0, 0.0], [0.0, b ** 2 / 12]])          # (1/b) ∫ ΦᵀΦ dx
         top_bot = np.stack([np.full(n_elements, 1.0), xj], axis=0) / n_elements   # (2, N): (1/b)∫ Φᵀ N_j
@@ -191,12 +193,12 @@ def assemble(track, n_elements: int = 8, *, ballast_mass: Literal["consistent", 
             M[w, w] += mb / 2 * bot_bot
         else:
             raise InputError("allowed: 'consistent', 'lumped'", key="ballast_mass", value=ballast_mass)
-        del h
     else:
         slab = track.slab
         M[2, 2] += slab.mass_per_length
-        # roll inertia of a thin plate of the slab width (no model field yet)
-        M[3, 3] += slab.mass_per_length * slab.width ** 2 / 12
+        # roll inertia: the model's value if it has one, else a thin plate of the slab width
+        J = getattr(slab, "rotational_inertia_per_length", None)
+        M[3, 3] += J if J is not None else slab.mass_per_length * slab.width ** 2 / 12
         K4[2, 2] += slab.bending_stiffness * (1 + 1j * slab.loss_factor)
         GJ = getattr(slab, "torsional_stiffness", None) or 0.0
         K2[3, 3] += -GJ   # coefficient of ∂²/∂y² (−GJ β'')
@@ -236,8 +238,77 @@ def dynamic_stiffness(fe: TrackFE, ky, omega: float) -> np.ndarray:
         Circular frequency [rad/s].
     """
     ky = np.atleast_1d(np.asarray(ky, float))[:, None, None]
-    base = -omega ** 2 * fe.M + 1j * omega * fe.C + fe.K0
-    return (base - 1j * ky * fe.K1 - ky ** 2 * fe.K2 + 1j * ky ** 3 * fe.K3 + ky ** 4 * fe.K4)
+    out = np.broadcast_to(-omega ** 2 * fe.M + 1j * omega * fe.C + fe.K0, (ky.shape[0], fe.n, fe.n)).copy()
+    for p, coef, K in ((1, -1j, fe.K1), (2, -1.0, fe.K2), (3, 1j, fe.K3), (4, 1.0, fe.K4)):
+        if np.any(K):   # K1 … K3 vanish for these cross-sections
+            out += coef * ky ** p * K
+    return out
+
+
+def toeplitz_rows(row: np.ndarray) -> np.ndarray:
+    """Symmetric Toeplitz matrices from their first rows, (n_ky, N) → (n_ky, N, N)."""
+    n = row.shape[-1]
+    idx = np.abs(np.arange(n)[:, None] - np.arange(n)[None, :])
+    return row[..., idx]
+
+
+def solve_flexibility(fe: TrackFE, ky, omega: float, flex_row: np.ndarray, load: LoadCase = "both"):
+    """Solve eq. 6 with the soil given by its Galerkin flexibility Û (K_s = a² Û⁻¹), without inverting Û.
+
+    With the interface DOFs w (ballast track) the track part of the w-block is C_t (here a multiple of I), so
+    (C_t + a²Û⁻¹)⁻¹ = Û (C_t Û + a² I)⁻¹; condensing w onto the other DOFs q gives a small system per k_y, and
+    the interface forces follow as t = K_s w = −a² X q with X = (C_t Û + a² I)⁻¹ D_wq. A rigid cross-section
+    (slab track, w = Φ q) adds a² Φᵀ Û⁻¹ Φ. Same results as :func:`solve` with K_s = a² Û⁻¹ (tested).
+
+    Parameters
+    ----------
+    flex_row : ndarray (n_ky, N)
+        First row of the symmetric Toeplitz Galerkin flexibility [m³/N] (``railvib.soil.interface_flexibility``).
+
+    Returns
+    -------
+    u, w, t : as :func:`solve`
+    """
+    ky = np.atleast_1d(np.asarray(ky, float))
+    N = fe.Phi.shape[0]
+    a = fe.width / N
+    U = toeplitz_rows(np.asarray(flex_row))                              # (n_ky, N, N)
+    f = load_vector(fe, load)
+    wdofs = np.flatnonzero(np.any(fe.Phi != 0, axis=0))
+    eye = np.eye(N)
+    Ks_terms = [K for K in (fe.K1, fe.K2, fe.K3, fe.K4) if np.any(K)]
+    q = np.setdiff1d(np.arange(fe.n), wdofs)
+    interface_dofs = (fe.n > N and len(wdofs) == N and np.array_equal(fe.Phi[:, wdofs], eye)
+                      and not any(np.any(K[wdofs]) or np.any(K[:, wdofs]) for K in Ks_terms))
+    if interface_dofs:
+        # the w block and the q–w coupling do not depend on k_y: build them once
+        base = -omega ** 2 * fe.M + 1j * omega * fe.C + fe.K0
+        Dqq = dynamic_stiffness(fe, ky, omega)[:, q[:, None], q[None, :]]
+        Dqw = base[np.ix_(q, wdofs)]
+        Dwq = base[np.ix_(wdofs, q)]
+        Ct = base[np.ix_(wdofs, wdofs)]
+        if np.count_nonzero(Ct - np.diag(np.diag(Ct))) == 0:
+            CU = np.diag(Ct)[None, :, None] * U
+        else:
+            CU = Ct @ U
+        X = np.linalg.solve(CU + a * a * eye, np.broadcast_to(Dwq, (len(ky),) + Dwq.shape))   # (n_ky, N, n_q)
+        S = Dqq - Dqw @ (U @ X)
+        uq = np.linalg.solve(S, np.broadcast_to(f[q], S.shape[:2])[..., None])[..., 0]
+        Xq = (X @ uq[..., None])[..., 0]
+        w = -(U @ Xq[..., None])[..., 0]
+        t = -a * a * Xq
+        u = np.empty((len(ky), fe.n), complex)
+        u[:, q] = uq
+        u[:, wdofs] = w
+        return u, w, t
+    D = dynamic_stiffness(fe, ky, omega)
+    # rigid cross-section on the soil: w = Φ u
+    Y = np.linalg.solve(U, np.broadcast_to(fe.Phi.astype(complex), (len(ky),) + fe.Phi.shape))   # Û⁻¹Φ
+    S = D + a * a * fe.Phi.T @ Y
+    u = np.linalg.solve(S, np.broadcast_to(f, S.shape[:2])[..., None])[..., 0]
+    w = u @ fe.Phi.T
+    t = a * a * (Y @ u[..., None])[..., 0]
+    return u, w, t
 
 
 def solve(fe: TrackFE, ky, omega: float, Ks, load: LoadCase = "both"):
@@ -265,9 +336,9 @@ def solve(fe: TrackFE, ky, omega: float, Ks, load: LoadCase = "both"):
     """
     D = dynamic_stiffness(fe, ky, omega)
     Ks = np.asarray(Ks)
-    D = D + np.einsum("ji,kjl,lm->kim", fe.Phi, Ks, fe.Phi)
+    D = D + fe.Phi.T @ Ks @ fe.Phi
     f = load_vector(fe, load)
     u = np.linalg.solve(D, np.broadcast_to(f, D.shape[:2])[..., None])[..., 0]
     w = u @ fe.Phi.T
-    t = np.einsum("kij,kj->ki", Ks, w)
+    t = (Ks @ w[..., None])[..., 0]
     return u, w, t

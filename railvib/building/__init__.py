@@ -1,0 +1,36 @@
+"""Receiver subsystem: 3D finite element building models, modes and response to free-field soil motion.
+
+Pipeline: :func:`assemble` (Building + Soil → sparse M, K, footing springs/dashpots) → :func:`modes`
+(Craig–Bampton reduced, shift-invert Lanczos in slices; frequencies, shapes, participation) →
+:func:`respond` (frequency-domain modal superposition, Newmark cross-check) → :class:`BuildingResponse`.
+
+Elements: two-node Euler–Bernoulli space frames (columns, edge beams) and four-node flat shells
+(QM6 membrane + Hughes–Brezzi drilling + MITC4 plate) for slabs and walls. Plotting lives in
+:mod:`railvib.building.plot` (matplotlib, imported on use).
+"""
+from __future__ import annotations
+
+from railvib.building.assemble import BuildingModel, assemble
+from railvib.building.modal import Modes, modal_table, modes
+from railvib.building.respond import BuildingResponse, SupportMotion, read_support_motion_csv, respond
+
+__all__ = ["assemble", "BuildingModel", "modes", "Modes", "modal_table", "respond", "SupportMotion",
+           "BuildingResponse", "read_support_motion_csv", "bench_building", "site_points"]
+
+
+def bench_building(repeat: int = 3) -> dict:
+    """Benchmark of the 8-storey model (see :mod:`railvib.building.bench`)."""
+    from railvib.building.bench import bench_building as _b
+    return _b(repeat)
+
+
+def site_points(model: BuildingModel, distance: float, offset: float = 0.0):
+    """Foundation points in track coordinates for a building at a site, shape (n_fp, 2).
+
+    The building's x axis points away from the track with x = 0 at the near facade, ``distance`` [m] from
+    the track centre line; y runs along the track with the building centred at ``offset`` [m].
+    """
+    import numpy as np
+    xy = np.asarray(model.foundation_xy, float)
+    ly = model.building.footprint[1]
+    return np.column_stack([distance + xy[:, 0], offset + xy[:, 1] - ly / 2])

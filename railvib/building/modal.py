@@ -1,0 +1,277 @@
+"""Natural frequencies, mode shapes and modal participation of a building on its footings.
+
+Participation (what the tables report)
+--------------------------------------
+For mass-normalised modes φ_i and the rigid translation r_d along d ∈ {x, y, z}, the participation factor is
+Γ_i,d = φ_iᵀ M r_d and the effective modal mass m_i,d = Γ_i,d². ``participation`` is the effective mass
+fraction 100·m_i,d / (r_dᵀ M r_d) [%]; over *all* modes it sums to 100 % in each direction (the footings are
+springs, so the whole building mass moves). This is our reading of the paper's "participation factor"
+(Tables 3 and 4). The paper also remarks that its dominant modes are those of the top floor, where it
+measures; ``output_participation`` gives that view: the share of mode i in the vertical response of the output
+node (default: top-floor centre) to a uniform vertical ground motion near resonance,
+100·|Γ_i,z φ_i(out)| / Σ_j |Γ_j,z φ_j(out)| over the modes computed [%].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from railvib.building.assemble import BuildingModel, assemble
+from railvib.building.eigen import eig_below
+from railvib.building.reduce import Reduction, craig_bampton
+from railvib.errors import InputError
+
+__all__ = ["Modes", "modes", "reduce_model", "modal_table"]
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Modes of a building model.
+
+    Attributes
+    ----------
+    model : BuildingModel
+    freqs : ndarray (n_m,)
+        Natural frequencies [Hz], increasing.
+    vectors : ndarray (n_r, n_m)
+        Mass-normalised mode shapes in the solver's coordinates (reduced if ``reduction`` is set).
+    reduction : Reduction or None
+    gamma : ndarray (n_m, 3)
+        Participation factors Γ (x, y, z) [kg^½].
+    participation : ndarray (n_m, 3)
+        Effective modal mass fractions (x, y, z) [%].
+    total_mass : ndarray (3,)
+        rᵀ M r per direction [kg].
+    output_participation : ndarray (n_m,)
+        Share of each mode in the vertical response at the default output node [%] (see module doc).
+    fmax_hz : float
+        The frequency bound asked for [Hz].
+    extras : dict
+        Decompositions reused by :func:`railvib.building.respond` (residual basis, damped state-space modes
+        per damping ratio); filled by ``modes(..., prepare_response=True)`` or on first use.
+    """
+
+    model: BuildingModel = field(repr=False)
+    freqs: np.ndarray
+    vectors: np.ndarray = field(repr=False)
+    reduction: Reduction | None = field(repr=False)
+    gamma: np.ndarray = field(repr=False)
+    participation: np.ndarray = field(repr=False)
+    total_mass: np.ndarray
+    output_participation: np.ndarray = field(repr=False)
+    fmax_hz: float
+    extras: dict = field(default_factory=dict, repr=False, compare=False)  # response decompositions
+
+    @property
+    def n_modes(self) -> int:
+        """Number of modes."""
+        return len(self.freqs)
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Alias of ``freqs`` [Hz]."""
+        return self.freqs
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular natural frequencies [rad/s], shape (n_m,)."""
+        return 2 * math.pi * self.freqs
+
+    def shapes(self, dofs=None) -> np.ndarray:
+        """Mode shapes at model DOFs: (n_dof, n_m), or (len(dofs), n_m) for the given model DOFs."""
+        if self.reduction is None:
+            return self.vectors if dofs is None else self.vectors[np.asarray(dofs, dtype=int)]
+        if dofs is None:
+            return self.reduction.expand(self.vectors)
+        return self.reduction.rows(dofs) @ self.vectors
+
+    def node_shapes(self, nodes) -> np.ndarray:
+        """Translations of mesh nodes in every mode, shape (n_nodes, 3, n_m) [mass-normalised]."""
+        d = self.model.node_dofs(nodes)
+        out = np.zeros(d.shape + (self.n_modes,))
+        ok = d >= 0
+        out[ok] = self.shapes(d[ok])
+        return out
+
+    def table(self, min_pct: float = 2.0, top: int | None = None) -> list[dict]:
+        """Modes that carry most of the vertical participation, like the paper's Tables 3 and 4.
+
+        Parameters
+        ----------
+        min_pct : float
+            Keep modes with a vertical effective mass fraction ≥ this [%].
+        top : int, optional
+            Instead keep the ``top`` modes with the largest vertical fraction.
+
+        Returns
+        -------
+        list of dict
+            ``mode`` (1-based), ``frequency_hz``, ``participation_vertical_pct``,
+            ``participation_horizontal_pct`` (x), ``participation_x_pct``, ``participation_y_pct``,
+            ``participation_output_pct``; ordered by mode number.
+        """
+        return modal_table(self, min_pct=min_pct, top=top)
+
+    def summary(self) -> dict:
+        """JSON-able summary: sizes and the sums of the participation below ``fmax_hz`` [%]."""
+        return dict(n_modes=self.n_modes, fmax_hz=self.fmax_hz, n_dof=self.model.n_dof,
+                    n_reduced=(self.reduction.n if self.reduction is not None else self.model.n_dof),
+                    total_mass_kg=float(self.total_mass[2]),
+                    participation_sum_pct=dict(zip("xyz", map(float, self.participation.sum(axis=0)))))
+
+
+def modal_table(m: Modes, min_pct: float = 2.0, top: int | None = None) -> list[dict]:
+    """See :meth:`Modes.table`."""
+    pz = m.participation[:, 2]
+    if top is not None:
+        idx = np.sort(np.argsort(-pz)[:top])
+    else:
+        idx = np.flatnonzero(pz >= min_pct)
+    return [dict(mode=int(i + 1), frequency_hz=float(m.freqs[i]),
+                 participation_vertical_pct=float(pz[i]),
+                 participation_horizontal_pct=float(m.participation[i, 0]),
+                 participation_x_pct=float(m.participation[i, 0]),
+                 participation_y_pct=float(m.participation[i, 1]),
+                 participation_output_pct=float(m.output_participation[i])) for i in idx]
+
+
+def reduce_model(model: BuildingModel, f_cut: float) -> Reduction:
+    """Craig–Bampton reduction of the floors and walls of ``model`` (interior modes up to ``f_cut`` [Hz])."""
+    mesh = model.mesh
+    fr = model.free[mesh.dofs[mesh.frames]].reshape(len(mesh.frames), 12)
+    sh = model.free[mesh.dofs[mesh.shells]].reshape(len(mesh.shells), 24)
+    fd = model.foundation_dofs
+    return craig_bampton(model.K, model.M, model.C_f, [fr, sh], [mesh.frame_group, mesh.shell_group],
+                         fd[fd >= 0], f_cut)
+
+
+CACHE_VERSION = 1
+
+
+def _cache_path(model: BuildingModel, options: dict):
+    import os
+    from pathlib import Path
+
+    from railvib.models._base import model_hash
+    env = os.environ.get("RAILVIB_CACHE")
+    root = Path(env) if env else Path.home() / ".cache" / "railvib"
+    objs = [model.building] + ([model.soil] if model.soil is not None else [])
+    # a fingerprint of the matrices too, so a hand-modified model never hits another's entry
+    fp = [model.n_dof, int(model.K.nnz)] + [f"{float(np.abs(a.data).sum()):.12e}" for a in (model.K, model.M,
+                                                                                          model.C_f)]
+    k = model_hash(*objs, extra=dict(options, version=CACHE_VERSION, rigid=model.soil is None,
+                                     lumped=model.lumped_shell_mass, fingerprint=fp))
+    return root / f"building-modes-{k[:32]}.pkl", k
+
+
+def _cache_load(path, key, model):
+    import pickle
+    try:
+        with open(path, "rb") as fh:
+            d = pickle.load(fh)
+        if d.get("key") != key or d["vectors"].shape[0] != (d["reduction"].n if d["reduction"] is not None
+                                                           else model.n_dof):
+            return None
+        return Modes(model=model, **{k: v for k, v in d.items() if k != "key"})
+    except Exception:  # a corrupt or old entry is recomputed, never trusted
+        return None
+
+
+def _cache_store(path, key, m: "Modes"):
+    import pickle
+
+    from railvib.files import atomic_write_bytes
+    d = dict(key=key, freqs=m.freqs, vectors=m.vectors, reduction=m.reduction, gamma=m.gamma,
+             participation=m.participation, total_mass=m.total_mass, output_participation=m.output_participation,
+             fmax_hz=m.fmax_hz, extras={k: v for k, v in m.extras.items() if not str(k).startswith("_")})
+    atomic_write_bytes(path, pickle.dumps(d, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def modes(building, soil=None, fmax_hz: float = 100.0, *, reduce: bool = True, cut_factor: float = 2.0,
+          n_min: int = 1, cache: bool = True, prepare_response: bool = False) -> Modes:
+    """Natural frequencies, mode shapes and participation factors up to ``fmax_hz``.
+
+    Parameters
+    ----------
+    building : Building or BuildingModel
+        The building (assembled here with ``soil``), or an assembled model (``soil`` then ignored).
+    soil : Soil, optional
+        Soil under the footings; None: rigid footings (fixed base).
+    fmax_hz : float
+        Highest natural frequency wanted [Hz].
+    reduce : bool
+        Craig–Bampton reduction of floors and walls (default); False solves the full model.
+    cut_factor : float
+        Interior modes of the substructures are kept up to cut_factor·fmax_hz.
+    n_min : int
+        At least this many modes (the lowest), even above ``fmax_hz``.
+    cache : bool
+        Reuse modes stored on disk under a hash of building, soil and options (folder ``$RAILVIB_CACHE``
+        or ``~/.cache/railvib``); store new ones there.
+    prepare_response : bool
+        Also decompose the damped modal system (modes + residual vectors, modal damping at the building's ξ,
+        footing dashpots) that :func:`railvib.building.respond` needs. Otherwise the first response does it
+        and, for cached modes, adds it to the disk entry, so that later responses — also in other processes
+        of a study — cost only the superposition. Ignored on rigid footings.
+
+    Returns
+    -------
+    Modes
+    """
+    if not (isinstance(fmax_hz, (int, float)) and math.isfinite(fmax_hz) and fmax_hz > 0):
+        raise InputError("must be a frequency > 0 [Hz]", key="fmax_hz", value=fmax_hz)
+    model = building if isinstance(building, BuildingModel) else assemble(building, soil)
+    if cache:
+        path, key = _cache_path(model, dict(fmax_hz=float(fmax_hz), reduce=bool(reduce),
+                                            cut_factor=float(cut_factor), n_min=int(n_min)))
+        hit = _cache_load(path, key, model) if path.exists() else None
+        if hit is not None:
+            hit.extras["_cache"] = (path, key)
+            return hit
+    if reduce:
+        red = reduce_model(model, cut_factor * fmax_hz)
+        K, M = red.K, red.M
+        opts = dict(M_op=red.mass_operator(), shift_solver=red.shift_solver, poles=red.poles)
+    else:
+        red = None
+        K, M = model.K, model.M
+        opts = {}
+    lam, vec = eig_below(K, M, (2 * math.pi * fmax_hz) ** 2, n_min=n_min, **opts)
+    lam = np.maximum(lam, 0.0)
+    freqs = np.sqrt(lam) / (2 * math.pi)
+    R = np.column_stack([model.influence(d) for d in range(3)])  # (n_dof, 3)
+    Rr = red.restrict(R) if red is not None else R
+    MR = M @ Rr
+    gamma = vec.T @ MR  # (n_m, 3)
+    total = np.einsum("id,id->d", Rr, MR)
+    part = 100.0 * gamma ** 2 / total
+    out_nodes, _, _ = model.output_nodes()
+    dz = model.node_dofs(out_nodes[:1])[0, 2]
+    if dz >= 0:
+        phi_out = (red.rows([dz]) @ vec)[0] if red is not None else vec[dz]
+        contrib = np.abs(gamma[:, 2] * phi_out)
+    else:  # the output is a rigidly supported footing: it does not move
+        contrib = np.zeros(len(freqs))
+    out_part = 100.0 * contrib / contrib.sum() if contrib.sum() > 0 else np.zeros_like(contrib)
+    result = Modes(model=model, freqs=freqs, vectors=vec, reduction=red, gamma=gamma, participation=part,
+                   total_mass=total, output_participation=out_part, fmax_hz=float(fmax_hz))
+    if prepare_response and not model.rigid:
+        from railvib.building.respond import prepare
+        prepare(result)
+    if cache:
+        result.extras["_cache"] = (path, key)
+        update_cache(result)
+    return result
+
+
+def update_cache(m: Modes) -> None:
+    """Rewrite the disk-cache entry of ``m`` (if it has one) with its current ``extras``."""
+    entry = m.extras.get("_cache")
+    if entry is None:
+        return
+    try:
+        _cache_store(entry[0], entry[1], m)
+    except OSError:  # a read-only cache folder must not stop the analysis
+        pass

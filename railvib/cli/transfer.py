@@ -1,0 +1,87 @@
+"""``railvib transfer``: the 2.5D track–soil transfer function at receiver distances."""
+from __future__ import annotations
+
+import json
+import sys
+
+
+def add_parser(sub):
+    p = sub.add_parser(
+        "transfer", help="2.5D track-soil transfer function (receptance, free-field transfer)",
+        description="Compute the rail receptance and the free-field transfer functions H(x, y=0, f) of a track "
+                    "on a layered soil (2.5D FE-BE, eq. 6 and 7 of Connolly et al.), per unit wheelset load "
+                    "split over both rails. Writes NPZ, CSV and PNG files into --out. Results are cached on "
+                    "disk ($RAILVIB_CACHE, default ~/.cache/railvib/transfer).")
+    p.add_argument("--track", required=True, help="track model file or built-in name (e.g. tracks/ballast)")
+    p.add_argument("--soil", required=True,
+                   help="soil model file or built-in name (e.g. soils/homogeneous), or 'springbed:K' for a "
+                        "Winkler bed of K N/m^3 (no radiation)")
+    p.add_argument("--distances", required=True,
+                   help="receiver distances from the track centre line [m], comma separated (e.g. 5,10,20,50)")
+    p.add_argument("--out", required=True, help="output folder (created)")
+    p.add_argument("--fmax", type=float, default=500.0, help="highest frequency [Hz] (default 500)")
+    p.add_argument("--df", type=float, default=0.25, help="frequency step [Hz] (default 0.25)")
+    p.add_argument("--load", choices=["both", "near", "far"], default="both",
+                   help="both rails (default), the near rail (x = +gauge/2) or the far rail")
+    p.add_argument("--n-elements", type=int, default=None, help="track-soil interface elements (default 8)")
+    p.add_argument("--no-cache", action="store_true", help="neither read nor write the disk cache")
+    p.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    p.set_defaults(func=run)
+
+
+def _parse_distances(text):
+    from railvib.errors import InputError
+    try:
+        vals = [float(v) for v in str(text).split(",") if v.strip()]
+    except ValueError:
+        raise InputError("expected comma-separated numbers [m], e.g. 5,10,20", key="--distances",
+                         value=text) from None
+    if not vals:
+        raise InputError("needs at least one distance [m]", key="--distances", value=text)
+    return vals
+
+
+def _resolve_soil(text):
+    from railvib.errors import InputError
+    from railvib.transfer import SpringBed
+    if str(text).startswith("springbed:"):
+        try:
+            k = float(text.split(":", 1)[1])
+        except ValueError:
+            raise InputError("expected springbed:K with K in N/m^3, e.g. springbed:5e7", key="--soil",
+                             value=text) from None
+        return SpringBed(k)
+    import railvib
+    return railvib.load(text)
+
+
+def run(args) -> int:
+    import numpy as np
+
+    import railvib
+    from railvib.errors import InputError
+    from railvib.transfer import compute, write_outputs
+    if not (args.df > 0 and args.fmax > 0 and args.fmax >= args.df):
+        raise InputError("needs 0 < --df <= --fmax [Hz]", key="--df", value=args.df)
+    track = railvib.load(args.track)
+    soil = _resolve_soil(args.soil)
+    x = _parse_distances(args.distances)
+    n = int(round(args.fmax / args.df))
+    freqs = np.arange(n + 1) * args.df
+
+    def progress(i, n_c):
+        if not args.json and sys.stderr.isatty():
+            print(f"\rsolving {i}/{n_c} frequencies", end="" if i < n_c else "\n", file=sys.stderr)
+
+    tf = compute(track, soil, freqs, x, load=args.load, n_elements=args.n_elements, cache=not args.no_cache,
+                 progress=progress)
+    files = write_outputs(tf, args.out)
+    summary = dict(out=str(args.out), files=[str(f) for f in files], key=tf.info.get("key"),
+                   seconds=tf.info.get("seconds"), n_solved=tf.info.get("n_solved"), n_ky=tf.info.get("n_ky"),
+                   distances=list(map(float, tf.x)), load=tf.load)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        for f in files:
+            print(f"wrote {f}")
+    return 0

@@ -1,0 +1,59 @@
+"""Writing a transfer function to files: NPZ (everything), CSV (spectra) and PNG (figures)."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_outputs"]
+
+
+def write_outputs(tf, out_dir, y: float = 0.0, plots: bool = True) -> list[Path]:
+    """Write ``tf`` into ``out_dir``.
+
+    Files: ``transfer.npz`` (the full k_y-domain arrays, plus on the requested grid ``receptance`` (n_f,) and
+    ``H_vertical``, ``H_horizontal`` (n_f, n_x) at offset y), ``receptance.csv``, ``transfer.csv``
+    (frequency, then Re/Im/|H| of the vertical transfer per distance) and ``transfer.png``,
+    ``receptance.png``.
+
+    Returns
+    -------
+    list of Path
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    f = tf.freqs
+    u = tf.receptance()
+    Hz = tf.at(y, "vertical")
+    Hx = tf.at(y, "horizontal")
+    files = []
+    p = out / "transfer.npz"
+    np.savez_compressed(p, **tf.to_arrays(), receptance=u, H_vertical=Hz, H_horizontal=Hx, y=y)
+    files.append(p)
+    p = out / "receptance.csv"
+    with open(p, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["frequency_hz", "re_m_per_n", "im_m_per_n", "abs_m_per_n"])
+        for fi, ui in zip(f, u):
+            w.writerow([f"{fi:.6g}", f"{ui.real:.6e}", f"{ui.imag:.6e}", f"{abs(ui):.6e}"])
+    files.append(p)
+    p = out / "transfer.csv"
+    with open(p, "w", newline="") as fh:
+        w = csv.writer(fh)
+        head = ["frequency_hz"]
+        for xj in tf.x:
+            head += [f"re_x{xj:g}m", f"im_x{xj:g}m", f"abs_x{xj:g}m"]
+        w.writerow(head)
+        for i, fi in enumerate(f):
+            row = [f"{fi:.6g}"]
+            for j in range(len(tf.x)):
+                h = Hz[i, j]
+                row += [f"{h.real:.6e}", f"{h.imag:.6e}", f"{abs(h):.6e}"]
+            w.writerow(row)
+    files.append(p)
+    if plots:
+        from railvib.transfer import plot
+        files.append(Path(plot.plot_transfer(tf, out / "transfer.png", y=y)))
+        files.append(Path(plot.plot_receptance(tf, out / "receptance.png")))
+    return files

@@ -1,0 +1,131 @@
+"""Modal analysis: participation sums, Craig–Bampton reduction against the full model, the sliced eigensolver
+against a dense solve, the modal table, the disk cache, and (slow) the paper's two buildings."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from railvib.building import assemble, modal_table, modes
+from railvib.building import eigen
+from railvib.models.building import Building
+from railvib.models.soil import Layer, Soil
+
+SOIL = Soil(name="paper", halfspace=Layer(youngs_modulus=100e6, poisson_ratio=0.35, density=2000.0,
+                                          damping_ratio=0.05))
+
+
+def small_building(**over):
+    """Two storeys, 6 × 6 m, four columns, edge beams, one wall, coarse 1 m mesh (≈ 1000 DOFs)."""
+    d = dict(name="small", storeys=2, storey_height=3.0, footprint=[6.0, 6.0],
+             material=dict(youngs_modulus=30e9, poisson_ratio=0.2, density=2500.0),
+             columns=dict(grid_x=[0.0, 6.0], grid_y=[0.0, 6.0], size_x=0.4, size_y=0.4),
+             edge_beams=dict(width=0.2, depth=0.6),
+             walls=[dict(start=[0.0, 2.0], direction="y", length=2.0, thickness=0.15)],
+             slab=dict(thickness=0.2, axial_stiffness_per_length=1.433e9, bending_stiffness_per_length=9.935e6,
+                       mass_per_area=172.0),
+             foundation=dict(column_area=2.25, wall_area=2.4), mesh=dict(element_size=1.0, storey_divisions=3))
+    d.update(over)
+    return Building.from_dict(d)
+
+
+@pytest.mark.parametrize("reduce", [False, True])
+def test_participation_sums_to_total_mass(reduce):
+    """Over all modes, the effective modal masses add up to 100 % of the mass in x, y and z (to 1e-6 %), with
+    and without the Craig–Bampton reduction (a rigid translation is exact in the reduced basis)."""
+    m = assemble(small_building(), SOIL)
+    md = modes(m, fmax_hz=1e7, reduce=reduce, cut_factor=1e9, cache=False)
+    n_exp = md.reduction.n if reduce else m.n_dof
+    assert md.n_modes == n_exp  # every mode
+    assert np.allclose(md.participation.sum(axis=0), 100.0, atol=1e-6)
+    # the reduced mass matrix keeps the rigid-body mass up to round-off of the constraint modes
+    assert np.allclose(md.total_mass, [m.total_mass(d) for d in range(3)], rtol=1e-9)
+
+
+def test_participation_below_fmax_is_most_of_the_mass():
+    """Up to 100 Hz the small building's modes hold > 95 % of the vertical mass and the table lists the modes
+    with ≥ 2 % in mode order, in percent."""
+    md = modes(small_building(), SOIL, fmax_hz=100.0, cache=False)
+    assert md.participation[:, 2].sum() > 95.0
+    rows = md.table(min_pct=2.0)
+    assert rows and [r["mode"] for r in rows] == sorted(r["mode"] for r in rows)
+    for r in rows:
+        assert r["participation_vertical_pct"] >= 2.0
+        assert md.freqs[r["mode"] - 1] == pytest.approx(r["frequency_hz"])
+        assert set(r) >= {"mode", "frequency_hz", "participation_vertical_pct", "participation_horizontal_pct"}
+    top = modal_table(md, top=2)
+    assert len(top) == 2
+
+
+def test_craig_bampton_against_full_model():
+    """Reduced (floor and wall interiors kept to 2 × f_max) against the full model up to 100 Hz on a two-storey
+    version of the paper's building: every frequency within 1 %, below 50 Hz within 0.3 %; the reduction
+    reuses one floor substructure for both floors."""
+    import railvib
+    b = railvib.load("buildings/office_4storey").replace(storeys=2)
+    b = b.replace(mesh=b.mesh.replace(element_size=1.0))
+    m = assemble(b, SOIL)
+    full = modes(m, fmax_hz=100.0, reduce=False, cache=False)
+    red = modes(m, fmax_hz=100.0, reduce=True, cache=False)
+    n = min(full.n_modes, red.n_modes)
+    assert abs(full.n_modes - red.n_modes) <= 2  # a mode at the 100 Hz edge may move across it
+    err = red.freqs[:n] / full.freqs[:n] - 1
+    assert np.all(err > -1e-9)  # a Ritz reduction never lowers a frequency
+    assert err.max() < 1e-2
+    assert err[full.freqs[:n] < 50].max() < 3e-3
+    floor_subs = [s for s in red.reduction.subs if len(s.qpos)]
+    assert red.reduction.n_templates < red.reduction.n_substructures
+    assert len(floor_subs) == red.reduction.n_substructures
+
+
+def test_sliced_lanczos_against_dense(monkeypatch):
+    """The slicing eigensolver (forced onto ARPACK) finds the dense solver's eigenvalues up to a bound, none
+    missing, none doubled, eigenvectors M-orthonormal with residuals at round-off. (The dense solve itself is
+    accurate only to ≈ ε·λ_max of this stiff model, hence rtol 1e-6 between the two.)"""
+    m = assemble(small_building(), SOIL)
+    lam_max = (2 * math.pi * 150.0) ** 2
+    ref, _ = eigen._dense(m.K, m.M, lam_max, 1)
+    monkeypatch.setattr(eigen, "DENSE_LIMIT", 10)
+    lam, phi = eigen.eig_below(m.K, m.M, lam_max, k_slice=12)
+    assert len(lam) == len(ref)
+    assert np.allclose(lam, ref, rtol=1e-6)
+    G = phi.T @ (m.M @ phi)
+    assert np.allclose(G, np.eye(len(lam)), atol=1e-8)
+    R = m.K @ phi - (m.M @ phi) * lam
+    assert (np.linalg.norm(R, axis=0) / np.linalg.norm(m.K @ phi, axis=0)).max() < 1e-7
+
+
+def test_modes_disk_cache_roundtrip(tmp_path, monkeypatch):
+    """A second call with the same building and soil reads the cached modes (same numbers); another soil or a
+    hand-modified model does not hit the entry."""
+    monkeypatch.setenv("RAILVIB_CACHE", str(tmp_path))
+    b = small_building()
+    a = modes(b, SOIL, fmax_hz=60.0)
+    assert list(tmp_path.glob("building-modes-*.pkl"))
+    c = modes(b, SOIL, fmax_hz=60.0)
+    assert np.array_equal(a.freqs, c.freqs) and np.array_equal(a.vectors, c.vectors)
+    soft = Soil(name="soft", halfspace=Layer(youngs_modulus=50e6, poisson_ratio=0.35, density=1900.0,
+                                             damping_ratio=0.05))
+    d = modes(b, soft, fmax_hz=60.0)
+    assert not np.allclose(d.freqs[:5], a.freqs[:5])
+    assert len(list(tmp_path.glob("building-modes-*.pkl"))) == 2
+
+
+def test_modes_rejects_bad_fmax():
+    from railvib.errors import InputError
+    with pytest.raises(InputError, match="fmax_hz"):
+        modes(small_building(), SOIL, fmax_hz=0.0, cache=False)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,f_dom", [("office_4storey", (12.0, 18.0)), ("apartment_8storey", (9.0, 12.5))])
+def test_paper_buildings_modal_table(name, f_dom):
+    """The paper's buildings on the paper's soil: ≥ 99 % of the vertical mass below 100 Hz, and the dominant
+    vertical mode (a building-on-footings mode with the floors bending in phase) in the band of the paper's
+    low dominant modes (4-storey: 11.9–14.3 Hz cluster; 8-storey: 11.46–12.35 Hz); the 8-storey lower."""
+    import railvib
+    md = modes(railvib.load(f"buildings/{name}"), railvib.load("soils/homogeneous"), fmax_hz=100.0, cache=False)
+    assert md.participation[:, 2].sum() > 99.0
+    i = int(np.argmax(md.participation[:, 2]))
+    assert f_dom[0] < md.freqs[i] < f_dom[1]
