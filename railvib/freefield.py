@@ -25,7 +25,7 @@ import numpy as np
 from railvib.errors import InputError
 
 __all__ = ["FreeField", "fixed_defect_spectra", "moving_load_spectra", "quasi_static_spectra",
-           "spectra_to_time", "time_to_spectra", "check_window"]
+           "spectra_to_time", "time_to_spectra", "check_window", "force_grid_step"]
 
 
 @dataclass(frozen=True)
@@ -161,15 +161,16 @@ def _interp_ky(ky_grid, h_k, ky):
 
 
 def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: np.ndarray, speed: float,
-                        ky: np.ndarray, h_tilde: np.ndarray, x_index: np.ndarray, y: np.ndarray) -> np.ndarray:
+                        ky: np.ndarray, h_tilde, x_index: np.ndarray, y: np.ndarray,
+                        force_freqs: np.ndarray | None = None) -> np.ndarray:
     """Moving-load formulation (Lombaert & Degrande 2009): forces travel with their wheels.
 
     Parameters
     ----------
     freqs : ndarray (n_f,)
         Grid f_k = k·Δf [Hz].
-    force_density : ndarray (n_f, n_w) complex
-        Spectra of the wheel forces on the common clock [N s] (dynamic part, or total).
+    force_density : ndarray (n_g, n_w) complex
+        Spectra of the wheel forces on the common clock [N s] (dynamic part, or total), on ``force_freqs``.
     wheel_y0 : ndarray (n_w,)
         Wheel positions along the track at t = 0, in the receivers' y frame [m].
     speed : float
@@ -186,6 +187,11 @@ def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: 
         For each receiver, its column in ``h_tilde``.
     y : ndarray (n_r,)
         Receiver along-track coordinates [m].
+    force_freqs : ndarray (n_g,), optional
+        Uniform grid of ``force_density`` from 0 Hz (default ``freqs``). The ω̃ integral is a sum on this grid,
+        which makes the loads periodic in time with 1/Δf_g and so, moving at v, periodic along the track with
+        v/Δf_g: choose Δf_g so that v/Δf_g far exceeds the train length plus the receiver distances (at low
+        speed a finer grid than the output's; see :func:`force_grid_step`).
 
     Returns
     -------
@@ -193,12 +199,14 @@ def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: 
         Displacement spectra [m s].
     """
     freqs, df = _check_grid(freqs)
+    gf, dfg = _check_grid(freqs if force_freqs is None else force_freqs)
     n_f = len(freqs)
     w = 2 * np.pi * freqs
-    dw = 2 * np.pi * df
-    # ĝ on the two-sided grid ω̃_m = m Δω, m = −(N) … N
-    g_two = np.concatenate([np.conj(force_density[:0:-1]), force_density], axis=0)  # (2n_f−1, n_w)
-    w_two = np.concatenate([-w[:0:-1], w])
+    wg = 2 * np.pi * gf
+    dw = 2 * np.pi * dfg
+    # ĝ on the two-sided grid ω̃_m = m Δω̃, m = −N_g … N_g
+    g_two = np.concatenate([np.conj(force_density[:0:-1]), force_density], axis=0)  # (2n_g−1, n_w)
+    w_two = np.concatenate([-wg[:0:-1], wg])
     x_index = np.asarray(x_index)
     y = np.asarray(y, dtype=float)
     out = np.zeros((n_f, len(y)), dtype=complex)
@@ -219,6 +227,13 @@ def moving_load_spectra(freqs: np.ndarray, force_density: np.ndarray, wheel_y0: 
         s = np.einsum("mw,mrw->mr", g_two[keep], phase)  # Σ_k ĝ_k e^{...}
         out[j] = np.einsum("mr,mr->r", hk[:, inv], s) * dw / (2 * np.pi * speed)
     return out
+
+
+def force_grid_step(df: float, speed: float, length: float) -> float:
+    """Step of the force-density grid for :func:`moving_load_spectra` [Hz]: ``df`` divided by the smallest whole
+    number m for which the spatial period v/(Δf/m) is at least ``length`` [m]."""
+    m = max(1, int(np.ceil(length * df / speed)))
+    return df / m
 
 
 def quasi_static_spectra(freqs: np.ndarray, axle_loads: np.ndarray, wheel_y0: np.ndarray, speed: float,

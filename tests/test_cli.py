@@ -44,3 +44,20 @@ def test_metrics_bad_csv_is_one_line(tmp_path):
     assert r.returncode == 2
     assert "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "bad.csv" in r.stderr
+
+
+def test_run_command_on_a_small_study(tmp_path):
+    from pathlib import Path
+    study = Path(__file__).parent / "data" / "study_small.yaml"
+    r = _cli("run", str(study), "--out", str(tmp_path / "out"), "--json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    res = json.loads(r.stdout)
+    assert len(res["ran"]) == 2 and not res["failed"]
+    assert (tmp_path / "out" / "summary.json").exists() and (tmp_path / "out" / "report.html").exists()
+    r = _cli("run", str(study), "--out", str(tmp_path / "out"), "--json", cwd=tmp_path)  # resumes: nothing left
+    assert r.returncode == 0 and json.loads(r.stdout)["ran"] == []
+
+
+def test_run_rejects_a_non_study(tmp_path):
+    r = _cli("run", "soils/homogeneous", "--out", str(tmp_path))
+    assert r.returncode == 2 and "study" in r.stderr and "Traceback" not in r.stderr

@@ -23,9 +23,9 @@ def add_parser(sub):
 def run(args) -> int:
     from pathlib import Path
 
-    import railvib
+    from railvib import io
     from railvib.study import run_study
-    study = railvib.io.load(args.study, expect="study")
+    study = io.load(args.study, expect="study")
     out = Path(args.out) if args.out else Path("railvib-out") / study.name
     t0 = time.perf_counter()
 

@@ -25,9 +25,9 @@ def bench_study(repeat: int = 1, study: str = "studies/default", workers: int = 
     dict
         ``cold_s`` and ``warm_s`` medians, every stage's median time [s], case count, and the individual runs.
     """
-    import railvib
+    from railvib import io
     from railvib.study import run_study
-    st = railvib.io.load(study, expect="study")
+    st = io.load(study, expect="study")
     runs = []
     for _ in range(max(1, repeat)):
         with tempfile.TemporaryDirectory(prefix="railvib-bench-") as tmp:

@@ -178,14 +178,20 @@ def field_at(case, src, tf, points: np.ndarray):
             h = tf.at(float(y), freqs=freqs)  # (n_f, n_x)
             disp[:, sel] = freefield.fixed_defect_spectra(fd, h[:, xi[sel]])
     else:
-        fd = src.force_density(freqs, reference="t0")
         y0 = np.asarray(src.x0, float) - case.defect.position
         k_max = np.array([float(np.nanmax(tf.ky))])
+        # the ω̃ sum periodises the loads along the track with v/Δf_g: make that period exceed the train,
+        # the receivers' distances and offsets, with room to spare
+        span = (np.ptp(y0) + np.abs(points).max()) * 4
+        dfg = freefield.force_grid_step(case.grid.df_hz, src.speed, span)
+        gfreqs = np.arange(int(round(freqs[-1] / dfg)) + 1) * dfg
+        fd = src.force_density(gfreqs, reference="t0")
 
         def h_of(j, k):  # H̃ at exactly the wavenumbers frequency j needs (interpolated at constant slowness)
             return tf.ky_spectrum(k, freqs=freqs[j:j + 1])[0]
 
-        disp = freefield.moving_load_spectra(freqs, fd, y0, src.speed, k_max, h_of, xi, points[:, 1])
+        disp = freefield.moving_load_spectra(freqs, fd, y0, src.speed, k_max, h_of, xi, points[:, 1],
+                                             force_freqs=gfreqs)
         if case.quasi_static:
             disp = disp + freefield.quasi_static_spectra(freqs, src.static_load, y0, src.speed, k_max, h_of, xi,
                                                          points[:, 1])
