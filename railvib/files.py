@@ -6,7 +6,6 @@ target with :func:`os.replace` (atomic on POSIX and Windows).
 from __future__ import annotations
 
 import contextlib
-import io
 import json
 import os
 import tempfile
@@ -15,6 +14,9 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["atomic_write_bytes", "atomic_write_text", "atomic_write_json", "atomic_save_npz", "atomic_path"]
+
+_UMASK = os.umask(0)
+os.umask(_UMASK)
 
 
 @contextlib.contextmanager
@@ -28,6 +30,7 @@ def atomic_path(path):
         yield Path(tmp)
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp creates 0600; results are ordinary files
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
@@ -53,10 +56,10 @@ def atomic_write_json(path, obj, indent: int = 2) -> Path:
 
 
 def atomic_save_npz(path, compressed: bool = True, **arrays) -> Path:
-    """Save arrays to an ``.npz`` file atomically."""
-    buf = io.BytesIO()
-    (np.savez_compressed if compressed else np.savez)(buf, **arrays)
-    return atomic_write_bytes(path, buf.getvalue())
+    """Save arrays to an ``.npz`` file atomically (streamed to disk, not buffered in memory)."""
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        (np.savez_compressed if compressed else np.savez)(fh, **arrays)
+    return Path(path)
 
 
 def _json_default(x):

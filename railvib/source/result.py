@@ -2,14 +2,13 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 
 from railvib.errors import InputError
+from railvib.files import atomic_save_npz
 
 __all__ = ["SourceResult"]
 
@@ -160,17 +159,7 @@ class SourceResult:
         d.mkdir(parents=True, exist_ok=True)
         arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self) if f.name != "meta"}
         arrays["meta_json"] = np.array(json.dumps(self.meta, default=_json_default))
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".source_result_", suffix=".npz")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez_compressed(fh, **arrays)
-            os.chmod(tmp, 0o644)                   # mkstemp creates 0600
-            os.replace(tmp, d / RESULT_FILE)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        return d / RESULT_FILE
+        return atomic_save_npz(d / RESULT_FILE, **arrays)
 
     @classmethod
     def load(cls, directory) -> "SourceResult":

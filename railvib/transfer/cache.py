@@ -7,11 +7,11 @@ half-written entry behind.
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from railvib.files import atomic_save_npz
 from railvib.models._base import model_hash
 
 __all__ = ["cache_dir", "key", "load", "store", "path_for"]
@@ -56,17 +56,5 @@ def load(k: str, override=None):
 
 def store(k: str, tf, override=None) -> Path:
     """Write ``tf`` under key ``k`` atomically; returns the file path."""
-    p = path_for(k, override)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tf-", suffix=".npz", dir=p.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **tf.to_arrays())
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return p
+    # uncompressed: complex spectra hardly compress, and loading must take about a second
+    return atomic_save_npz(path_for(k, override), compressed=False, **tf.to_arrays())
