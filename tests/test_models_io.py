@@ -252,3 +252,29 @@ def test_vehicle_hook_file_resolves_relative_to_yaml(tmp_path):
     assert v.hook == f"{(tmp_path / 'sub' / 'myhook.py').resolve()}:install"
     (tmp_path / "sub" / "v2.yaml").write_text(text.replace("myhook.py:install", "railvib.examples_hooks:install"))
     assert railvib.load(tmp_path / "sub" / "v2.yaml").hook == "railvib.examples_hooks:install"
+
+
+def test_defect_outside_the_track(tmp_path):
+    (tmp_path / "far.yaml").write_text("kind: defect\nname: far\ntype: negative_pulse\nheight: 0.002\n"
+                                       "length: 0.5\nposition: 130.0\n")
+    text = textwrap.dedent(f"""\
+        kind: study
+        name: s
+        vehicle: vehicles/single_car
+        track: tracks/ballast
+        soil: soils/homogeneous
+        defects: [{tmp_path / 'far.yaml'}]
+        speeds_kmh: [120]
+        receivers: receivers/default
+        source: {{track_length: 100.0}}
+        """)
+    msg = _err(tmp_path, text)
+    assert "defects[0].position" in msg and "130" in msg and "outside the track" in msg
+
+
+def test_study_speed_and_time_step_limits(tmp_path):
+    base = (ROOT / "models/studies/default.yaml").read_text()
+    msg = _err(tmp_path, base.replace("speeds_kmh: [120]", "speeds_kmh: [250]"))
+    assert "speeds_kmh" in msg and "250" in msg and "200" in msg
+    msg = _err(tmp_path, base + "source: {time_step: 5.0e-4}\n")
+    assert "source.time_step" in msg and "too coarse for the output rate" in msg
