@@ -60,7 +60,6 @@ def test_formulations_agree_at_low_speed_and_part_with_speed(tf):
         a, b = _velocity(src, tf, "fixed_defect"), _velocity(src, tf, "moving_load")
         diffs.append(np.sqrt(np.mean((a - b) ** 2, axis=0)) / np.sqrt(np.mean(a ** 2, axis=0)))
     diffs = np.array(diffs)  # (n_speeds, n_receivers)
-    print(diffs)
     assert np.all(diffs[0] < 0.02)                      # 10 km/h: the same answer
     assert np.all(np.diff(diffs, axis=0) > 0)           # the gap grows with speed at every receiver
     assert np.all(diffs[-1] < 0.5)                      # at 150 km/h (v/C_R = 0.33) still the same event
