@@ -173,7 +173,7 @@ class _Schedule:
         self.P = np.asarray(prep["P"], float)
         self.h = handles
         self.m = jacobian_every
-        self.ext_left = 0.3                    # at most this much extension [s] in all
+        self.ext_max = 0.1                     # at most this much extension [s] per fine window
         self.calm = 0.5                        # |F/P - 1| above this counts as still violent
         # with the short steps the predictor is close and the step's initial residual small: a relative 1e-3 of
         # it is as accurate as 1e-4 with the long steps (tests/test_source_convergence.py) and saves iterations
@@ -187,6 +187,8 @@ class _Schedule:
             else:
                 merged.append([a, b])
         self.fine = [[self._snap(a, np.floor), self._snap(b, np.ceil)] for a, b in merged]
+        # each window has its own allowance: a shared one ran out before the last wheelsets of a long train
+        self.ext_left = [self.ext_max] * len(self.fine)
 
     def _snap(self, t, fn):
         return float(min(max(fn(t / self.po - 1e-9) * self.po, 0.0), self.T))
@@ -206,12 +208,12 @@ class _Schedule:
                 self._set_dt(self.dtf)
                 return b, self.dtf, self.tol_fine
         # just after a fine window: extend it while the wheels are still violent
-        for win in self.fine:
-            if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left > 0:
+        for i, win in enumerate(self.fine):
+            if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left[i] > 0:
                 tail = force[-int(round(0.005 / self.po)):]
                 if np.any(tail.min(axis=0) <= 0.0) or np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
                     b = self._snap(min(t + 0.005, self.T), np.ceil)
-                    self.ext_left -= b - t
+                    self.ext_left[i] -= b - t
                     win[1] = b
                     self._set_dt(self.dtf)
                     return b, self.dtf, self.tol_fine
