@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from railvib import metrics
-from railvib.errors import InputError
 from railvib.files import atomic_save_npz, atomic_write_json, atomic_write_text
 
 SOIL_OCTAVE_REF = "velocity"          # 1e-9 m/s (ISO 1683)
@@ -27,11 +26,9 @@ OCTAVE_RANGE_HZ = (2.0, 250.0)        # the 1 Hz band is narrower than 1/T of a 
 # ------------------------------------------------------------------------------------------ geometry
 def foundation_points(site, model) -> np.ndarray:
     """Foundation points of a building site in the study frame (x from the track centre line, y from the
-    defect) [m], shape (n_fp, 2). The building's x axis points away from the track, its near facade at
-    ``site.distance``; its centre is at y = ``site.offset``."""
-    xy = np.asarray(model.foundation_xy, float)
-    lx, ly = site.building.footprint
-    return np.column_stack([site.distance + xy[:, 0], site.offset + xy[:, 1] - ly / 2])
+    defect) [m], shape (n_fp, 2); see :func:`railvib.building.site_points`."""
+    from railvib.building import site_points
+    return site_points(model, site.distance, site.offset)
 
 
 def receiver_distances(study_or_case, building_models: dict) -> np.ndarray:
