@@ -37,7 +37,7 @@ def run(args) -> int:
 
 def _print_fields(cls, indent):
     from typing import get_type_hints
-    from railvib.models._base import Model, _type_name
+
     hints = get_type_hints(cls)
     for f in dataclasses.fields(cls):
         unit = f.metadata.get("unit", "")
