@@ -16,7 +16,10 @@ import math
 import numpy as np
 
 from railvib.errors import InputError
+from scipy import special
+
 from railvib.soil import wavenumber as wn
+from railvib.soil.wavenumber import ki0
 from railvib.soil.greens import check_damped
 
 __all__ = ["interface_stiffness", "interface_flexibility", "green_2p5d"]
@@ -127,8 +130,21 @@ def interface_stiffness(soil, width_m, n_elements, ky, freq_hz, **kw):
     return k
 
 
-def _box(fun, u1, u2):
-    return fun(u2) - fun(u1)
+def _edge_distances(x, b, n):
+    """Distances from receivers at |x| ≥ b/2 to the N + 1 edges of the N equal interface elements.
+
+    Returns the distances ``d`` (n_x·(N+1),) [m] (receiver-major) and, for the element pairs (receiver i,
+    element j) in the order of ``(x[:, None] − x_j).ravel()``, the indices ``lo``, ``hi`` (n_x·N,) into ``d`` of
+    the element's near end u1 = |x − x_j| − a/2 and far end u2 = |x − x_j| + a/2.
+    """
+    edges = -b / 2 + (b / n) * np.arange(n + 1)
+    d = np.abs(x[:, None] - edges[None, :])
+    j = np.arange(n)
+    right = (x >= 0)[:, None]                     # the receiver lies beyond edge N (x > 0) or before edge 0
+    near = np.where(right, j + 1, j)
+    far = np.where(right, j, j + 1)
+    row = (n + 1) * np.arange(x.size)[:, None]
+    return d.ravel(), (row + near).ravel(), (row + far).ravel()
 
 
 def _cmatmul(z, w):
@@ -217,22 +233,35 @@ def green_2p5d(soil, x_m, ky, freq_hz, width_m, n_elements, *, per="traction", c
     uz = _cmatmul(rem_z, wc)
     ux = -1j * _cmatmul(rem_r * kx[None, :], ws)
     uy = _cmatmul(rem_r * kya[:, None], wc)
-    # exact transforms of the subtracted terms, integrated over the element
+    # exact transforms of the subtracted terms, integrated over the element: every receiver lies outside the
+    # footprint, so the element's near and far ends u1 < u2 are the distances to two of the N + 1 element edges,
+    # and each antiderivative is evaluated once per edge (not twice per element)
+    de, lo, hi = _edge_distances(x, b, n)                    # (n_x·(N+1),); (n_x·N,) indices into de
     kap = np.sqrt(kap2)[:, None]
-    u1, u2 = ax[None, :] - a / 2, ax[None, :] + a / 2
     with np.errstate(all="ignore"):
+        t = kap * de[None, :]                                # (n_ky, n_x·(N+1))
         # ∫_elem K0 and ∫_elem |x|K1: zero to < 1e-17 where κ·u1 > 40 (skip the costly special functions)
-        t1, t2 = np.broadcast_arrays(kap * u1, kap * u2)
-        live = t1 < 40.0
-        kap_b = np.broadcast_to(kap, t1.shape)[live]
-        s0 = np.zeros(t1.shape)
-        s1 = np.zeros(t1.shape)
-        s0[live] = (wn.ki0(t2[live]) - wn.ki0(t1[live])) / kap_b
-        s1[live] = (wn._j1(t2[live]) - wn._j1(t1[live])) / kap_b ** 3
+        live = t[:, lo] < 40.0                               # (n_ky, n_x·N)
+        need = np.zeros(t.shape, bool)
+        need[:, lo] = live
+        need[:, hi] |= live
+        tv = t[need]
+        kv = ki0(tv)
+        big_k = np.zeros(t.shape)
+        big_j = np.zeros(t.shape)
+        big_k[need] = kv
+        big_j[need] = np.where(tv > 0, kv - tv * special.k0(tv), 0.0)      # ∫_0^t uK1(u)du = Ki0 − tK0
+        s0 = np.where(live, big_k[:, hi] - big_k[:, lo], 0.0) / kap
+        s1 = np.where(live, big_j[:, hi] - big_j[:, lo], 0.0) / kap ** 3
         uz = uz + (za * s0 + zb * s1) / math.pi
-        e_int = _box(lambda u: -np.exp(-kap * u) / kap, u1, u2)                   # ∫ e^{−κu}
-        ue_int = _box(lambda u: -(u / kap + 1 / kap ** 2) * np.exp(-kap * u), u1, u2)   # ∫ u e^{−κu}
-        pe_int = _box(lambda u: -(u + 2 / kap) * np.exp(-kap * u), u1, u2)      # ∫ (1 + κu) e^{−κu}
+        e = np.exp(-t)
+        u = de[None, :]
+        ee = e / kap
+        e_int = ee[:, lo] - ee[:, hi]                                          # ∫ e^{−κu}
+        ue = (u / kap + 1 / kap ** 2) * e
+        ue_int = ue[:, lo] - ue[:, hi]                                         # ∫ u e^{−κu}
+        pe = (u + 2 / kap) * e
+        pe_int = pe[:, lo] - pe[:, hi]                                         # ∫ (1 + κu) e^{−κu}
     ux = ux + sgn[None, :] * (ra * (-0.5j) * e_int + rb * (-0.25j / kap) * ue_int)
     uy = uy + kya[:, None] * (ra * e_int / (2 * kap) + rb * pe_int / (4 * kap ** 3))
     uy = uy * np.sign(ky_s)[:, None]
