@@ -649,6 +649,39 @@ def _workers(workers, n_c, n_x):
     return max(1, min(4, os.cpu_count() or 1))
 
 
+_BLAS_THREAD_SETTERS = ("openblas_set_num_threads", "openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
+                        "scipy_openblas_set_num_threads64_", "MKL_Set_Num_Threads")
+
+
+def _single_blas_thread():
+    """Limit the BLAS libraries loaded in this (worker) process to one thread each.
+
+    Each worker is one of ``n_work`` ≤ cores processes: BLAS threads on top of that oversubscribe the cores, and
+    OpenBLAS threads spin while they wait (measured on 2 cores, 2 workers: 6× the wall time of single-threaded
+    BLAS). Uses the libraries' own setters through ctypes; does nothing where none is found.
+    """
+    import ctypes
+    try:
+        with open("/proc/self/maps") as fh:
+            paths = {ln.split()[-1] for ln in fh if "blas" in ln.lower() or "mkl" in ln.lower()}
+    except OSError:
+        return
+    for path in sorted(paths):
+        if ".so" not in path:
+            continue
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for name in _BLAS_THREAD_SETTERS:
+            setter = getattr(lib, name, None)
+            if setter is not None:
+                setter.argtypes = [ctypes.c_int]
+                setter.restype = None
+                setter(1)
+                break
+
+
 def _map(fn, n, n_work, progress):
     """[fn(0), …, fn(n−1)], in forked worker processes when n_work > 1 (the frequencies are independent)."""
     import multiprocessing as mp
@@ -656,7 +689,7 @@ def _map(fn, n, n_work, progress):
     if n_work > 1 and "fork" in mp.get_all_start_methods():
         _JOB = fn
         try:
-            with mp.get_context("fork").Pool(n_work) as pool:
+            with mp.get_context("fork").Pool(n_work, initializer=_single_blas_thread) as pool:
                 out = []
                 for i, r in enumerate(pool.imap(_run_job, range(n), chunksize=2)):
                     out.append(r)
