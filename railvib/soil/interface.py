@@ -14,10 +14,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from railvib.errors import InputError
 from scipy import special
 
+from railvib.errors import InputError
 from railvib.soil import wavenumber as wn
 from railvib.soil.wavenumber import ki0
 from railvib.soil.greens import check_damped
@@ -76,18 +75,11 @@ def interface_flexibility(soil, width_m, n_elements, ky, freq_hz, *, c_band=1.5,
     ca = a1 / mu
     cb = (a3 * ks2 + 0.5 * a1 * kc ** 2) / mu
     kap2 = ky ** 2 + kc ** 2
-    kern = wn.kernel(soil, omega, max(float(kx.min()), 1e-300), math.hypot(float(kx.max()), float(ky.max())),
-                     table=table)
-    u = np.empty((ky.size, n), dtype=complex)
-    rows = max(1, wn.CHUNK // kx.size)
-    kx2 = kx ** 2
-    for i in range(0, ky.size, rows):    # cache-sized blocks of k_y
-        sl = slice(i, i + rows)
-        kr2 = kx2[None, :] + kap2[sl, None]
-        kk = np.sqrt(kx2[None, :] + ky[sl, None] ** 2)
-        inv = 1.0 / np.sqrt(kr2)
-        rem = kern(kk) - (ca * inv + cb * inv ** 3)
-        u[sl] = _cmatmul(rem, wq)
+    kern = wn.remainder_kernel(soil, omega, max(float(kx.min()), 1e-300),
+                               math.hypot(float(kx.max()), float(ky.max())), kc, (ca, cb), table=table)
+    rem = kern(np.sqrt(kx[None, :] ** 2 + ky[:, None] ** 2))          # (2, n_ky, n_q): Re, Im
+    prod = rem.reshape(2 * ky.size, kx.size) @ np.ascontiguousarray(wq)   # one real product for Re and Im
+    u = prod[:ky.size] + 1j * prod[ky.size:]
     u += _static_zz_galerkin(np.full(ky.size, ca), np.full(ky.size, cb), np.sqrt(kap2), a, n)
     return u
 
@@ -145,12 +137,6 @@ def _edge_distances(x, b, n):
     far = np.where(right, j, j + 1)
     row = (n + 1) * np.arange(x.size)[:, None]
     return d.ravel(), (row + near).ravel(), (row + far).ravel()
-
-
-def _cmatmul(z, w):
-    """complex (m, n) @ real (n, p) as two real products (half the work of promoting w to complex)."""
-    w = np.ascontiguousarray(w)
-    return (z.real @ w) + 1j * (z.imag @ w)
 
 
 def green_2p5d(soil, x_m, ky, freq_hz, width_m, n_elements, *, per="traction", c_band=1.5, kmax_factor=20.0,
@@ -221,18 +207,16 @@ def green_2p5d(soil, x_m, ky, freq_hz, width_m, n_elements, *, per="traction", c
     za, zb = a1 / mu, (a3 * ks2 + 0.5 * a1 * kc ** 2) / mu
     ra, rb = 1j * c1 / mu, 1j * (c1 * kc ** 2 + c3 * ks2) / mu
     kap2 = kya ** 2 + kc ** 2
-    kk = np.sqrt(kx[None, :] ** 2 + kya[:, None] ** 2)
-    kr2 = kx[None, :] ** 2 + kap2[:, None]
-    kern = wn.kernel(soil, omega, max(float(kx.min()), 1e-300), math.hypot(float(kx.max()), float(kya.max())),
-                     rz=True, table=table)
-    fzz, frz = wn._chunked(kern, kk, 2)
-    with np.errstate(all="ignore"):
-        over_k = np.where(kk > 0, 1.0 / kk, 0.0)
-    rem_z = fzz - (za + zb / kr2) / np.sqrt(kr2)
-    rem_r = frz * over_k - (ra + rb / kr2) / kr2                  # F_rz/k minus its asymptote
-    uz = _cmatmul(rem_z, wc)
-    ux = -1j * _cmatmul(rem_r * kx[None, :], ws)
-    uy = _cmatmul(rem_r * kya[:, None], wc)
+    kern = wn.remainder_kernel(soil, omega, max(float(kx.min()), 1e-300),
+                               math.hypot(float(kx.max()), float(kya.max())), kc, (za, zb), (ra, rb), table=table)
+    rem = kern(np.sqrt(kx[None, :] ** 2 + kya[:, None] ** 2))       # (4, n_ky, n_q): Re/Im of rem_zz, rem_rz
+    m = kya.size
+    # u_z and u_y share the cosine weights (k_y applied after the product), u_x takes k_x into the sine weights
+    pc = rem.reshape(4 * m, kx.size) @ np.ascontiguousarray(wc)
+    ps = rem[2:].reshape(2 * m, kx.size) @ np.ascontiguousarray(kx[:, None] * ws)
+    uz = pc[:m] + 1j * pc[m:2 * m]
+    uy = kya[:, None] * (pc[2 * m:3 * m] + 1j * pc[3 * m:])
+    ux = -1j * (ps[:m] + 1j * ps[m:])
     # exact transforms of the subtracted terms, integrated over the element: every receiver lies outside the
     # footprint, so the element's near and far ends u1 < u2 are the distances to two of the N + 1 element edges,
     # and each antiderivative is evaluated once per edge (not twice per element)

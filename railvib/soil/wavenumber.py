@@ -12,8 +12,10 @@ an oscillating weight w (cos k_x x, sinc). They are handled by
   geometrically. Where a panel is wider than half a period of w (the tail, and the band for far receivers) the
   smooth remainder is interpolated on the panel's nodes and integrated against the exact weight on fine
   sub-panels (product integration), so the oscillation of w costs no Green's function evaluations.
-* for layered soil, F(k) is tabulated once per frequency on a pole-resolving radial grid and interpolated
-  (:class:`RadialTable`); the half-space uses its closed form.
+* the remainders (F minus the subtracted terms) depend on k = √(k_x² + k_y²) only (:func:`remainder_kernel`):
+  for layered soil they are tabulated on a pole-resolving radial grid and interpolated (:class:`RadialTable`),
+  from direct stiffness values computed once per frequency and shared by the soil flexibility and the
+  radiated field; the half-space uses its closed form.
 """
 from __future__ import annotations
 
@@ -201,14 +203,6 @@ def _v2(t):
     return np.where(t > 0, v, 0.0)
 
 
-def _j1(t):
-    """∫_0^t u K1(u) du = Ki0(t) − t K0(t)."""
-    t = np.asarray(t, dtype=float)
-    with np.errstate(all="ignore"):
-        v = ki0(t) - t * special.k0(t)
-    return np.where(t > 0, v, 0.0)
-
-
 # ---------------------------------------------------------------------------------------------------------------
 CHUNK = 16384
 
@@ -303,72 +297,155 @@ def ky_rule(soil, omega, r_max, r_min, **kw):
 
 
 class RadialTable:
-    """Piecewise polynomial interpolant of k·F(k) (degree 7 on GL-node panels) for expensive layered kernels.
+    """Piecewise polynomial interpolant of k^p·F(k) (degree 7 on GL-node panels) for expensive layered kernels.
 
-    ``fun(k) -> array or tuple of arrays`` is evaluated once at the table nodes; calls return F(k) at any k in
-    range by Horner evaluation of the panel's polynomial in the local coordinate t ∈ [−1, 1].
+    ``fun(k) -> array or tuple of n_out complex arrays`` is evaluated once at the table nodes; calls return F(k)
+    at any k > 0 in range by Horner evaluation of the panel's polynomial in the local coordinate t ∈ [−1, 1].
+
+    Parameters
+    ----------
+    fun : callable
+        k (n,) [rad/m] -> F(k), one complex array (n,) or a tuple of ``n_out`` of them (the n = 8·n_p table
+        nodes: the GL nodes of each panel, panel-major); unused if ``values`` is given.
+    breakpoints : array_like (n_p + 1,)
+        Panel ends [rad/m], increasing from 0 (:func:`radial_breakpoints`).
+    n_out : int
+        Number of functions tabulated together.
+    powers : sequence of int, optional
+        p of each output (default 1: k·F, which stays smooth where F ~ 1/k).
+    values : sequence of ndarray, optional
+        The ``n_out`` functions already evaluated at the table nodes, each (8·n_p,).
+
+    Notes
+    -----
+    The real and imaginary parts of all outputs share one real coefficient array (8·2·n_out, n_p), gathered
+    once per block of points for every output (:meth:`real`).
     """
 
-    def __init__(self, fun, breakpoints, n_out):
+    BLOCK = 8192        # points per evaluation block (the gathered coefficients stay in cache)
+
+    def __init__(self, fun, breakpoints, n_out, powers=None, values=None):
         bp = np.asarray(breakpoints, dtype=float)
         t, _ = gauss_legendre()
         self.bp = bp
         self.n_out = n_out
+        self.powers = tuple(powers) if powers is not None else (1,) * n_out
         a, b = bp[:-1], bp[1:]
         nodes = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t
-        vals = fun(nodes.ravel())
-        if n_out == 1:
+        vals = fun(nodes.ravel()) if values is None else values
+        if n_out == 1 and values is None:
             vals = (vals,)
         vinv = np.linalg.inv(t[:, None] ** np.arange(t.size))       # nodal values -> monomial coefficients
-        self.coefs = [(v * nodes.ravel()).reshape(nodes.shape) @ vinv.T for v in vals]
+        # coefficient of t^j, row (Re F_1, Im F_1, Re F_2, …), panel: (8, 2·n_out, n_p), panels last so that
+        # one gather per coefficient row serves a whole block of points
+        coef = np.empty((t.size, 2 * n_out, a.size))
+        for o, (v, p) in enumerate(zip(vals, self.powers)):
+            c = (v * nodes.ravel() ** p).reshape(nodes.shape) @ vinv.T  # (n_p, 8) complex
+            coef[:, 2 * o] = c.real.T
+            coef[:, 2 * o + 1] = c.imag.T
+        self._coef = coef.reshape(-1, a.size)
         self._mid = 0.5 * (a + b)
         self._ihalf = 2.0 / (b - a)
 
-    def __call__(self, k):
+    def real(self, k):
+        """Real and imaginary parts of the tabulated functions at ``k`` > 0 [rad/m]: shape (2·n_out,) + k.shape,
+        rows (Re F_1, Im F_1, Re F_2, …)."""
         k = np.asarray(k, dtype=float)
-        idx = np.clip(np.searchsorted(self.bp, k, side="right") - 1, 0, self.bp.size - 2)
-        t = (k - self._mid[idx]) * self._ihalf[idx]
-        out = []
-        for c in self.coefs:
-            cc = c[idx]
-            r = cc[..., -1]
-            for j in range(c.shape[1] - 2, -1, -1):
-                r = r * t + cc[..., j]
-            out.append(r / k)
-        return out[0] if self.n_out == 1 else tuple(out)
+        flat = k.ravel()
+        m = 2 * self.n_out
+        n_p = self.bp.size - 1
+        deg = self._coef.shape[0] // m - 1
+        res = np.empty((m, flat.size))
+        for lo in range(0, flat.size, self.BLOCK):
+            kb = flat[lo:lo + self.BLOCK]
+            idx = np.searchsorted(self.bp, kb, side="right") - 1
+            np.clip(idx, 0, n_p - 1, out=idx)
+            t = (kb - np.take(self._mid, idx)) * np.take(self._ihalf, idx)
+            cc = np.take(self._coef, idx, axis=1).reshape(deg + 1, m, kb.size)
+            r = res[:, lo:lo + kb.size]
+            r[...] = cc[deg]
+            for j in range(deg - 1, -1, -1):       # Horner in t
+                r *= t
+                r += cc[j]
+            inv = 1.0 / kb
+            for o, p in enumerate(self.powers):
+                if p:
+                    r[2 * o:2 * o + 2] *= inv ** p
+        return res.reshape((m,) + k.shape)
+
+    def __call__(self, k):
+        r = self.real(k)
+        out = tuple(r[2 * o] + 1j * r[2 * o + 1] for o in range(self.n_out))
+        return out[0] if self.n_out == 1 else out
 
 
 def radial_breakpoints(soil, omega, k_lo, k_hi, c_table=0.5, growth=1.3):
     """Breakpoints of a :class:`RadialTable` covering [0, k_hi] (k_lo: smallest k needed at ω = 0)."""
-    ka, kb, xi = soil_scales(soil, omega)
-    bp = [0.0]
-    if omega > 0:
-        while bp[-1] < kb:
-            bp.append(bp[-1] + c_table * xi * max(bp[-1], ka))
-        w = bp[-1] - bp[-2]
+    return np.array(_radial_state(soil, omega, k_lo, k_hi, c_table, growth)[0])
+
+
+def _radial_state(soil, omega, k_lo, k_hi, c_table=0.5, growth=1.3, state=None):
+    """(breakpoints list, last panel width) of :func:`radial_breakpoints`; ``state`` continues a shorter one."""
+    if state is None:
+        ka, kb, xi = soil_scales(soil, omega)
+        bp = [0.0]
+        if omega > 0:
+            while bp[-1] < kb:
+                bp.append(bp[-1] + c_table * xi * max(bp[-1], ka))
+            w = bp[-1] - bp[-2]
+        else:
+            w = 0.5 * max(k_lo, 1e-12)
+            bp.append(w)
     else:
-        w = 0.5 * max(k_lo, 1e-12)
-        bp.append(w)
+        bp, w = list(state[0]), state[1]
     while bp[-1] < k_hi:
         w *= growth
         bp.append(bp[-1] + w)
-    return np.array(bp)
+    return bp, w
+
+
+_NODAL = {}          # (soil, ω, k_lo at ω = 0) -> (breakpoints, last width, F_zz and F_rz at the table nodes)
+_NODAL_MAX = 4
+
+
+def _layered_nodal(soil, omega, k_lo, k_hi):
+    """Breakpoints (n_p + 1,) of the radial table of a layered soil covering [0, k_hi] and F_zz, F_rz (z up)
+    at its nodes, (8·n_p,) each.
+
+    The direct stiffness evaluations are kept for the last few (soil, ω): the soil flexibility and the radiated
+    field at one frequency (three calls) share them, and a call reaching beyond the kept range only adds the
+    missing tail panels (the breakpoints are the same as those built for the larger range at once).
+    """
+    key = (soil, float(omega), None if omega > 0 else float(k_lo))
+    hit = _NODAL.get(key)
+    if hit is not None and hit[0][-1] >= k_hi:
+        return np.array(hit[0]), hit[2], hit[3]
+    bp, w = _radial_state(soil, omega, k_lo, k_hi, state=None if hit is None else hit[:2])
+    t, _ = gauss_legendre()
+    n_old = 0 if hit is None else len(hit[0]) - 1
+    a = np.array(bp[n_old:-1])
+    b = np.array(bp[n_old + 1:])
+    nodes = (0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t).ravel()
+
+    def fun(k):
+        (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
+        return fzz, -fxz
+    fzz, frz = _chunked(fun, nodes, 2)
+    if hit is not None:
+        fzz = np.concatenate([hit[2], fzz])
+        frz = np.concatenate([hit[3], frz])
+    if hit is None and len(_NODAL) >= _NODAL_MAX:
+        _NODAL.pop(next(iter(_NODAL)))
+    _NODAL[key] = (bp, w, fzz, frz)
+    return np.array(bp), fzz, frz
 
 
 def layered_kernel(soil, omega, k_lo, k_hi, rz=False):
     """Interpolated F_zz (and F_rz, z up) of a layered soil on [k_lo, k_hi] at one frequency."""
-    bp = radial_breakpoints(soil, omega, k_lo, k_hi)
+    bp, fzz, frz = _layered_nodal(soil, omega, k_lo, k_hi)
     if rz:
-        def fun(k):
-            (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
-            return fzz, -fxz
-        tab = RadialTable(lambda k: _chunked(fun, k, 2), bp, 2)
-    else:
-        def fun(k):
-            (_, _, _, fzz), _ = _flex(soil, k, omega, sh=False)
-            return fzz
-        tab = RadialTable(lambda k: _chunked(fun, k, 1), bp, 1)
-    return tab
+        return RadialTable(None, bp, 2, values=(fzz, frz))
+    return RadialTable(None, bp, 1, values=(fzz,))
 
 
 def kernel(soil, omega, k_lo, k_hi, rz=False, table=None):
@@ -382,3 +459,74 @@ def kernel(soil, omega, k_lo, k_hi, rz=False, table=None):
     if table is False:
         return zz_rz_kernel(soil, omega) if rz else zz_kernel(soil, omega)
     return layered_kernel(soil, omega, k_lo, k_hi, rz=rz)
+
+
+def remainder_kernel(soil, omega, k_lo, k_hi, kc, zz, rz=None, table=None):
+    """The wavenumber integrands' smooth parts: the surface Green's function minus its regularised asymptote.
+
+    rem_zz(k) = F_zz(k) − (A_z + B_z/κ²)/κ and, with ``rz``, rem_rz(k) = F_rz(k)/k − (A_r + B_r/κ²)/κ², where
+    κ² = k² + k_c² (the subtracted terms, whose transforms are added back exactly, depend on k = √(k_x² + k_y²)
+    only, so they are tabulated with F for a layered soil).
+
+    Parameters
+    ----------
+    soil : railvib.models.Soil
+    omega : float
+        Angular frequency [rad/s].
+    k_lo, k_hi : float
+        Range of k > 0 to be evaluated [rad/m] (sets the table of a layered soil).
+    kc : float
+        Regularising wavenumber k_c [rad/m].
+    zz : (complex, complex)
+        (A_z, B_z) [m²/N, 1/N].
+    rz : (complex, complex), optional
+        (A_r, B_r) [m/N, 1/(N m)]; None: rem_zz only.
+    table : bool, optional
+        False: direct stiffness evaluation for a layered soil (tests); the half-space always uses its closed form.
+
+    Returns
+    -------
+    callable
+        k (any shape, > 0) -> real ndarray (2·n_out,) + k.shape: Re rem_zz, Im rem_zz[, Re rem_rz, Im rem_rz].
+    """
+    n_out = 1 if rz is None else 2
+    kc2 = kc * kc
+    az, bz = zz
+
+    def rem(k, fzz, frz=None):
+        kr2 = k * k + kc2
+        rz_ = (az + bz / kr2) / np.sqrt(kr2)
+        if frz is None:
+            return (fzz - rz_,)
+        ar, br = rz
+        return fzz - rz_, frz / k - (ar + br / kr2) / kr2
+
+    if soil.is_homogeneous:
+        lay = soil.halfspace
+
+        def direct(k):
+            if rz is None:
+                return rem(k, _halfspace_zz(lay, k, omega))
+            return rem(k, *_halfspace_zz_rz(lay, k, omega))
+    else:
+        def direct(k):
+            (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
+            return rem(k, fzz) if rz is None else rem(k, fzz, -fxz)
+
+    if soil.is_homogeneous or table is False:
+        def evaluate(k):
+            k = np.asarray(k, dtype=float)
+            flat = k.ravel()
+            out = np.empty((2 * n_out, flat.size))
+            for i in range(0, flat.size, CHUNK):
+                for o, v in enumerate(direct(flat[i:i + CHUNK])):
+                    out[2 * o, i:i + CHUNK] = v.real
+                    out[2 * o + 1, i:i + CHUNK] = v.imag
+            return out.reshape((2 * n_out,) + k.shape)
+        return evaluate
+    # k·rem_zz and k²·rem_rz are smooth at k → 0 also in the static case (F ~ 1/k there)
+    bp, fzz, frz = _layered_nodal(soil, omega, k_lo, k_hi)
+    t, _ = gauss_legendre()
+    nodes = (0.5 * (bp[:-1] + bp[1:])[:, None] + 0.5 * (bp[1:] - bp[:-1])[:, None] * t).ravel()
+    vals = rem(nodes, fzz) if rz is None else rem(nodes, fzz, frz)
+    return RadialTable(None, bp, n_out, powers=(1, 2)[:n_out], values=vals).real
