@@ -27,6 +27,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import itertools
+import math
 import os
 import sys
 import time
@@ -255,35 +256,39 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
     only, δ = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5 — symbolic (an Exudyn expression tree evaluated in
     C++; 4× cheaper than one that also recomputes N(ξ(t))) or Python, identical equations.
     """
-    x0 = np.asarray(x0, float)
+    x0 = [float(v) for v in np.asarray(x0, float)]
     n_w = len(x0)
-    le = fe.element_length
-    xs = fe.x_start
-    xn = np.asarray(fe.x_nodes)
-    n_el = fe.n_elements
+    le = float(fe.element_length)
+    inv_le = 1.0 / le
+    xs = float(fe.x_start)
+    xn = [float(v) for v in np.asarray(fe.x_nodes)]
+    n_el = int(fe.n_elements)
     rail = h.rail_nodes
     wn = h.wheel_nodes
-    px, pz = np.asarray(path.x), np.asarray(path.z)
+    v = float(speed)
+    px, pz = np.asarray(path.x, float), np.asarray(path.z, float)
+    px_lo, px_hi, pz_lo, pz_hi = float(px[0]), float(px[-1]), float(pz[0]), float(pz[-1])
 
-    def element_of(xc):
-        return np.clip(((xc - xs) * (1.0 / le)).astype(int), 0, n_el - 1)
-
-    e_cur = element_of(x0)
-    state = dict(N=np.zeros((n_w, 4)), r=np.zeros(n_w), retargets=0, prestep=0, signal=True,
-                 jacobian_every=8, since=0, time=0.0)
-
+    # The PreStep function runs once per step (tens of thousands of times): plain Python floats over the 12 or so
+    # wheels are several times cheaper than small numpy arrays.
     def kinematics(t):
-        """Hermite weights and wheel-path height of every contact point at time t (numpy)."""
-        xc = x0 + speed * t
-        e = element_of(xc)
-        xi = (xc - xn[e]) * (1.0 / le)
-        xi2 = xi * xi
-        xi3 = xi2 * xi
-        N = np.column_stack([1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)])
-        r = np.interp(xc, px, pz)              # holds the end values outside the table
-        return e, N, r
+        """Element index, Hermite weights [N1, N2, N3, N4] and wheel-path height [m] of each contact point."""
+        es, Ns, rs = [], [], []
+        for xj in x0:
+            xc = xj + v * t
+            e = int((xc - xs) * inv_le)
+            e = 0 if e < 0 else (n_el - 1 if e > n_el - 1 else e)
+            xi = (xc - xn[e]) * inv_le
+            xi2 = xi * xi
+            xi3 = xi2 * xi
+            es.append(e)
+            Ns.append((1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)))
+            # the path is flat outside its table (np.interp holds the end values)
+            rs.append(pz_lo if xc <= px_lo else (pz_hi if xc >= px_hi else float(np.interp(xc, px, pz))))
+        return es, Ns, rs
 
-    _, state["N"], state["r"] = kinematics(0.0)
+    e_cur, N0, r0 = kinematics(0.0)
+    state = dict(N=N0, r=r0, retargets=0, prestep=0, signal=True, jacobian_every=8, since=0, time=0.0)
     prefix = f"railvib{next(_uid)}_{os.getpid()}_"
     esym = exu.symbolic
     V = esym.variables
@@ -294,7 +299,7 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
     def publish():
         if mode == "symbolic":
             vset = V.Set
-            for nm, Nj, rj, j in zip(names, state["N"].tolist(), state["r"].tolist(), range(n_w)):
+            for j, nm, Nj, rj in zip(range(n_w), names, state["N"], state["r"]):
                 vset(nm[0], Nj[0])
                 vset(nm[1], Nj[1])
                 vset(nm[2], Nj[2])
@@ -342,18 +347,21 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
                                                     visualization=vis))
         h.keep.append(uf)                        # keep the (expression tree of the) user function alive
         h.contact_objects.append(int(oc))
+    contacts = h.contact_objects
 
     def pre_step(mbs_, t):
         # t is already the END of the step (Exudyn's convention), where generalized-α evaluates the forces
         state["prestep"] += 1
         state["time"] = t
         e_new, state["N"], state["r"] = kinematics(t)
-        changed = np.nonzero(e_new != e_cur)[0]
-        for j in changed:
-            e_cur[j] = e_new[j]
-            mbs_.SetObjectParameter(h.contact_objects[j], "nodeNumbers", [rail[e_cur[j]], rail[e_cur[j] + 1], wn[j]])
+        changed = False
+        for j in range(n_w):
+            if e_new[j] != e_cur[j]:
+                e = e_cur[j] = e_new[j]
+                mbs_.SetObjectParameter(contacts[j], "nodeNumbers", [rail[e], rail[e + 1], wn[j]])
+                changed = True
         publish()
-        if changed.size:
+        if changed:
             mbs_.AssembleLTGLists()              # new nodeNumbers take effect only after this (trap 3)
             state["retargets"] += 1
         # The contact Jacobian drifts as the contact points move along their elements, not only when they change
@@ -361,7 +369,7 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
         # The Newton residual is exact either way; the Jacobian only sets the convergence rate.
         state["since"] += 1
         m = state["jacobian_every"]
-        if state["signal"] and ((m > 0 and state["since"] >= m) or (m == 0 and changed.size)):
+        if state["signal"] and ((m > 0 and state["since"] >= m) or (m == 0 and changed)):
             mbs_.solverSignalJacobianUpdate = True
             state["since"] = 0
         return True
@@ -460,16 +468,18 @@ def call_hook(spec: str, mbs, handles: Handles, vehicle, base_dir: str | os.Path
 # ----------------------------------------------------------------------------------------------- solve
 def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spectral_radius: float = 0.8,
           newton_tolerance: float = 1e-4, solution_file: str | None = None, solution_period: float = 0.01,
-          verbose: int = 0, solver_options: dict | None = None, next_segment=None) -> dict:
+          verbose: int = 0, solver_options: dict | None = None, next_segment=None,
+          absolute_tolerance: float = 0.0) -> dict:
     """Assemble and run Exudyn's generalized-α solver; return stored sensor data as numpy arrays.
 
     Without ``next_segment`` one run from 0 to ``t_end`` with step ``dt``. With it, the run is split into
     segments of different step sizes: ``next_segment(t, force)`` gets the time reached and the contact forces
     stored so far (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance])`` or None to
-    stop. Each segment
-    restarts Exudyn's solver from the end state of the previous one (initial accelerations recomputed from the
-    equations of motion), so a fine step can be used only where the wheels hit the defect. Segment ends must lie
-    on the output grid.
+    stop. One Exudyn solver object integrates all segments: between segments only its step size, end time and
+    Newton tolerance change, so the generalized-α state (including its algorithmic accelerations) carries on
+    unchanged and no restart transient or re-initialisation cost arises. Segment ends must lie on the output grid.
+
+    ``absolute_tolerance`` [N]: Newton also stops when the residual norm falls below it (0: relative only).
 
     ``solver_options`` sets further Exudyn simulation settings by dotted name, e.g.
     ``{"timeIntegration.newton.maxIterations": 30}``.
@@ -478,63 +488,115 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
     -------
     dict with ``t`` (n_t,), ``force`` (n_t, n_w) contact forces [N] (compression positive),
     ``wheel_y`` (n_t, n_w) [m], ``wall_time_s``, ``cpu_time_s``, ``steps``, ``newton_iterations``,
-    ``jacobian_updates``, ``retargets``, ``ode2_coordinates``, ``segments`` [(t0, t1, dt), ...].
+    ``jacobian_updates``, ``retargets``, ``ode2_coordinates``, ``segments`` [(t0, t1, dt, wall_s, newton), ...].
     """
     mbs.Assemble()
     if next_segment is None:
         plan = iter([(t_end, dt)])
         next_segment = lambda t, f: next(plan, None)  # noqa: E731
-    ts, fs, ws = [], [], []
-    stats = dict(steps=0, newton=0, jac=0)
+    n_w = len(h.contact_sensors)
+    fs = []
     segments = []
     t_now = 0.0
     wall = cpu = 0.0
-    first = True
-    while True:
-        seg = next_segment(t_now, np.concatenate(fs) if fs else np.zeros((0, len(h.contact_sensors))))
-        if seg is None:
-            break
-        t1, dt_k = seg[0], seg[1]
-        tol_k = seg[2] if len(seg) > 2 else newton_tolerance
-        n_steps = int(round((t1 - t_now) / dt_k))
-        if n_steps < 1:
-            break
-        ss = _settings(dt_k, n_steps, t_now, output_period, spectral_radius, tol_k, verbose,
-                       solution_file, solution_period, append=not first, solver_options=solver_options)
-        h.stats["dt"] = dt_k
-        t0, c0 = time.perf_counter(), time.process_time()
-        try:
-            if not verbose:
+    steps = newton0 = jac0 = 0
+    solver = None
+    ss = None
+    n_rows = 0                       # sensor rows already looked at
+    rows = []                        # sensor rows kept (one per output time)
+    t_last = -np.inf
+    try:
+        while True:
+            seg = next_segment(t_now, np.concatenate(fs) if fs else np.zeros((0, n_w)))
+            if seg is None:
+                break
+            t1, dt_k = float(seg[0]), float(seg[1])
+            tol_k = seg[2] if len(seg) > 2 else newton_tolerance
+            n_steps = int(round((t1 - t_now) / dt_k))
+            if n_steps < 1:
+                break
+            t0, c0 = time.perf_counter(), time.process_time()
+            if solver is None:
+                ss = _settings(dt_k, n_steps, t_now, output_period, spectral_radius, tol_k, verbose,
+                               solution_file, solution_period, append=False, solver_options=solver_options,
+                               absolute_tolerance=absolute_tolerance)
+                solver = exu.MainSolverImplicitSecondOrder()
+                _console(bool(verbose))
+                if not solver.InitializeSolver(mbs, ss):
+                    raise RuntimeError("Exudyn's solver could not be initialised: " + str(solver.GetErrorString()))
+            else:
+                ss.solution.file.writeInitialValues = False     # the segment start is the previous segment's end
+            it = solver.it
+            it.endTime = t_now + n_steps * dt_k
+            it.maxStepSize = dt_k
+            it.initialStepSize = dt_k
+            it.numberOfSteps = n_steps
+            solver.newton.relativeTolerance = tol_k
+            h.stats["dt"] = dt_k
+            newton_before, jac_before = int(it.newtonStepsCount), int(it.newtonJacobiCount)
+            try:
                 # Exudyn prints warnings to stdout (e.g. about the PreStep function's allocations): keep stdout
                 # clean for JSON output; failures still raise
-                _console(False)
-            ok = mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha, storeSolver=True,
-                                  updateInitialValues=True)
-        finally:
-            _console(True)
-        wall += time.perf_counter() - t0
-        cpu += time.process_time() - c0
-        if not ok:
-            raise RuntimeError(f"Exudyn's solver did not converge (segment {t_now:g}-{t1:g} s, dt = {dt_k:g} s)")
-        it = mbs.sys["dynamicSolver"].it
-        stats["steps"] += int(it.currentStepIndex)
-        stats["newton"] += int(it.newtonStepsCount)
-        stats["jac"] += int(it.newtonJacobiCount)
-        data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
-        wdat = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.wheel_sensors]
-        tk = data[0][:, 0]
-        # a restart may or may not store its initial sample again: keep only samples after the previous end
-        k0 = 0 if first else int(np.searchsorted(tk, ts[-1][-1] + 0.5 * output_period))
-        ts.append(tk[k0:])
-        fs.append(np.column_stack([0.0 - d[k0:, 6] for d in data]))   # generalized force on y_wheel is −F
-        ws.append(np.column_stack([d[k0:, 2] for d in wdat]))
-        segments.append((t_now, float(n_steps * dt_k + t_now), dt_k))
-        t_now = t_now + n_steps * dt_k
-        first = False
-    return dict(t=np.concatenate(ts), force=np.concatenate(fs), wheel_y=np.concatenate(ws), wall_time_s=wall,
-                cpu_time_s=cpu, steps=stats["steps"], newton_iterations=stats["newton"],
-                jacobian_updates=stats["jac"], retargets=int(h.stats.get("retargets", 0)),
+                _console(bool(verbose))
+                ok = solver.SolveSteps(mbs, ss)
+            finally:
+                _console(True)
+            if not ok:
+                raise RuntimeError(f"Exudyn's solver did not converge (segment {t_now:g}-{t1:g} s, dt = {dt_k:g} s)")
+            steps += int(it.currentStepIndex) - 1
+            d_newton = int(it.newtonStepsCount) - newton_before
+            data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
+            # Exudyn also stores the last step of a segment when it is not a write time, and may store a time
+            # twice at a segment end: keep the first sample of each new output time
+            tk = data[0][n_rows:, 0]
+            sel = _new_samples(tk, t_last, output_period)
+            fs.append(np.column_stack([0.0 - d[n_rows:, 6][sel] for d in data]))  # generalized force on y_wheel is −F
+            rows.append(n_rows + np.flatnonzero(sel))
+            if sel.any():
+                t_last = float(tk[sel][-1])
+            n_rows = data[0].shape[0]
+            wall += time.perf_counter() - t0
+            cpu += time.process_time() - c0
+            segments.append((t_now, float(n_steps * dt_k + t_now), dt_k, time.perf_counter() - t0, d_newton))
+            t_now = t_now + n_steps * dt_k
+            # Exudyn forces a write at a segment's end time and then continues its write clock from there; put
+            # the clocks back on their grids so that the next segment writes at the same times as one long run
+            out = solver.output
+            out.lastSensorsWritten = (round(t_now / output_period) + 1) * output_period - 1e-9 * output_period
+            if solution_file is not None:
+                out.lastSolutionWritten = (math.floor(t_now / solution_period + 1e-6) + 1) * solution_period \
+                    - 1e-9 * solution_period
+        newton0, jac0 = (int(solver.it.newtonStepsCount), int(solver.it.newtonJacobiCount)) if solver else (0, 0)
+    finally:
+        if solver is not None:
+            _console(bool(verbose))
+            try:
+                solver.FinalizeSolver(mbs, ss)      # closes the solution file
+            finally:
+                _console(True)
+    keep = np.concatenate(rows) if rows else np.zeros(0, int)
+    data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
+    wdat = [np.asarray(mbs.GetSensorStoredData(s))[keep] for s in h.wheel_sensors]
+    t = data[0][keep, 0] if data else np.zeros(0)
+    return dict(t=t, force=np.concatenate(fs) if fs else np.zeros((0, n_w)),
+                wheel_y=np.column_stack([d[:, 2] for d in wdat]) if wdat else np.zeros((t.size, 0)),
+                wall_time_s=wall, cpu_time_s=cpu, steps=steps, newton_iterations=newton0,
+                jacobian_updates=jac0, retargets=int(h.stats.get("retargets", 0)),
                 ode2_coordinates=int(mbs.systemData.ODE2Size()), segments=segments)
+
+
+def _new_samples(tk, t_last: float, period: float) -> np.ndarray:
+    """Mask of the stored sample times ``tk`` that lie on the output grid (within 1e-6 of a period) and are
+    later than ``t_last`` and than every earlier kept sample."""
+    k = tk / period
+    on_grid = np.abs(k - np.round(k)) < 1e-6
+    sel = np.zeros(tk.shape, bool)
+    last = t_last
+    for i in np.flatnonzero(on_grid):
+        if tk[i] > last + 0.5 * period:
+            sel[i] = True
+            last = tk[i]
+    return sel
 
 
 def _console(flag: bool) -> None:
@@ -546,7 +608,7 @@ def _console(flag: bool) -> None:
 
 
 def _settings(dt, n_steps, t_start, output_period, spectral_radius, newton_tolerance, verbose, solution_file,
-              solution_period, append, solver_options):
+              solution_period, append, solver_options, absolute_tolerance=0.0):
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
     ti.numberOfSteps = n_steps
@@ -555,6 +617,8 @@ def _settings(dt, n_steps, t_start, output_period, spectral_radius, newton_toler
     ti.verboseMode = verbose
     ti.newton.useModifiedNewton = True
     ti.newton.relativeTolerance = newton_tolerance
+    # Exudyn compares the plain residual norm [N] with it (its default 1e-10 is never reached in a train model)
+    ti.newton.absoluteTolerance = max(float(absolute_tolerance), 1e-10)
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse

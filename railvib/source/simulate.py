@@ -71,7 +71,7 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
             dt: float = 2e-4, output_rate_hz: float = 5000.0, run_in: float = 2.0, run_out: float | None = None,
             duration: float | None = None, end_margin: float = 10.0, defect_offset: float | None = None,
             rail_damping: float = 0.0, path_dx: float = 1e-4, dt_impact: float | None = 2.5e-5,
-            impact_after: float | None = None) -> dict:
+            impact_after: float | None = None, dt_settle: float | None = None) -> dict:
     """Check inputs and compute everything the Exudyn build needs (pure numpy; no Exudyn).
 
     Returns a dict with the wheel path, layout, track FE, static states and settings (see :func:`simulate`).
@@ -102,6 +102,14 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
         dt_impact = dt / math.ceil(dt / dt_impact - 1e-9)
     else:
         dt_impact = None                                 # dt is already fine enough
+    if dt_settle is not None and not dt_settle > 0:
+        raise InputError("allowed: > 0 [s] or null (twice the impact step)", key="dt_settle", value=dt_settle)
+    if dt_impact is None:
+        dt_settle = None
+    else:
+        # the largest divisor of dt that is <= dt_settle (default 2·dt_impact) and >= dt_impact
+        target = 2.0 * dt_impact if dt_settle is None else max(float(dt_settle), dt_impact)
+        dt_settle = min(dt, dt / math.floor(dt / target + 1e-9)) if target < dt else dt
     _vehicle.check_geometry(vehicle)
     if n_per_bay < 1 or int(n_per_bay) != n_per_bay:
         raise InputError("allowed: a whole number >= 1", key="n_per_bay", value=n_per_bay)
@@ -150,7 +158,8 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
     if impact_after is None:
         impact_after = 0.3
     win = np.column_stack([(path.start - 0.05 - x0) / v, (path.end + impact_after - x0) / v])
-    return dict(v=v, dt=float(dt), dt_impact=dt_impact, impact_windows=win, impact_after=float(impact_after), out_period=out_period, t_end=t_end, path=path, lay=lay, x0=x0, fe=fe,
+    return dict(v=v, dt=float(dt), dt_impact=dt_impact, dt_settle=dt_settle, impact_windows=win,
+                impact_after=float(impact_after), out_period=out_period, t_end=t_end, path=path, lay=lay, x0=x0, fe=fe,
                 k_axle=k_axle, P=P, u0=u0, state=state, t_hit=t_hit, clm=clm_vals, clm_fit=clm_fit,
                 run_in=run_in, run_out=run_out, n_per_bay=int(n_per_bay), defect_offset=defect_offset,
                 end_margin=end_margin, rail_damping=rail_damping, delta0=delta0)
@@ -159,16 +168,20 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
 class _Schedule:
     """Step-size plan: the coarse ``dt`` away from the defect, ``dt_impact`` while a wheelset passes it.
 
-    A wheel hitting a sharp defect is an impact lasting a fraction of a millisecond; its peak force and the
-    flight after a loss of contact converge only for steps of a few 1e-5 s (see the convergence tests), while
-    the rest of the passage is resolved by 2e-4 s. A fine window is extended in 5 ms chunks while any wheelset
-    that just left its window is still airborne or far from its static load (|F/P - 1| > 0.5).
+    A wheel hitting a sharp defect is an impact lasting a fraction of a millisecond; its peak force converges
+    only for steps of a few 1e-5 s (see the convergence tests), while the rest of the passage is resolved by
+    2e-4 s. A fine window is extended in 5 ms chunks while any wheelset that just left its window is still
+    airborne or far from its static load (|F/P - 1| > 0.5): with the impact step while a wheel was airborne in
+    the last 5 ms (its landing is another impact, at an unknown time), else with ``dt_settle`` (twice the impact
+    step) while wheels in contact ring down. On the benchmark passage this keeps every peak force within 0.6 %
+    of a run with all steps halved, with 10 % fewer steps than the impact step throughout the extensions.
     """
 
     def __init__(self, prep, handles, jacobian_every):
         self.T = float(prep["t_end"])
         self.dt = float(prep["dt"])
         self.dtf = prep.get("dt_impact")
+        self.dts = prep.get("dt_settle") or self.dtf
         self.po = float(prep["out_period"])
         self.P = np.asarray(prep["P"], float)
         self.h = handles
@@ -211,12 +224,15 @@ class _Schedule:
         for i, win in enumerate(self.fine):
             if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left[i] > 0:
                 tail = force[-int(round(0.005 / self.po)):]
-                if np.any(tail.min(axis=0) <= 0.0) or np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
+                airborne = bool(np.any(tail.min(axis=0) <= 0.0))
+                if airborne or np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
                     b = self._snap(min(t + 0.005, self.T), np.ceil)
                     self.ext_left[i] -= b - t
                     win[1] = b
-                    self._set_dt(self.dtf)
-                    return b, self.dtf, self.tol_fine
+                    # airborne: a landing impact may come at any moment, fine step; in contact: settle step
+                    dt = self.dtf if airborne else self.dts
+                    self._set_dt(dt)
+                    return b, dt, self.tol_fine
         nxt = [a for a, b in self.fine if a > t + 1e-12]
         self._set_dt(self.dt)
         return (min(nxt) if nxt else self.T), self.dt
@@ -241,7 +257,8 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
              rail_damping: float = 0.0, contact_mode: str = "symbolic", newton_tolerance: float = 1e-4,
              spectral_radius: float = 0.8, jacobian_every: int = 8, dt_impact: float | None = 2.5e-5,
              newton_tolerance_impact: float = 1e-3,
-             impact_after: float | None = None, out_dir=None, solution_period: float = 0.01, hook_base=None,
+             dt_settle: float | None = None, impact_after: float | None = None, out_dir=None,
+             solution_period: float = 0.01, hook_base=None,
              visual: bool = True, verbose: int = 0) -> SourceResult:
     """Simulate a train passing a defect and return the contact forces of every wheelset.
 
@@ -272,8 +289,10 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
         ``dt`` throughout). Sharp defects are impacts: their peak forces converge to 1 % only for steps of a few
         1e-5 s (2e-4 s throughout misses them by 5-15 %; see tests/test_source_convergence.py).
     impact_after : float, optional
-        How far beyond the defect the fine step continues for each wheelset [m] (default 0.3 m);
-        it is extended automatically while a wheelset is airborne or far from its static load.
+        How far beyond the defect the fine step continues for each wheelset [m] (default 0.3 m).
+    dt_settle : float, optional
+        Time step [s] after a fine window while a wheelset is still airborne or far from its static load
+        (default twice ``dt_impact``; rounded down to a divisor of ``dt``).
     output_rate_hz : float
         Sampling rate of the stored forces [Hz] (>= 1000; default 5000).
     run_in, run_out : float
@@ -291,6 +310,10 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
         Symbolic (C++) or Python contact user functions; same equations.
     newton_tolerance, newton_tolerance_impact : float
         Relative Newton tolerance (residual / residual at the step's predictor) with the long and the short steps.
+        Newton also stops once the residual norm is below ``newton_tolerance`` times the smallest static axle
+        load [N]: such a force imbalance changes the contact forces by less than the relative criterion already
+        allows (measured on a quiet passage: 28 N from the converged forces either way) and saves the last,
+        useless iteration of most long steps.
     spectral_radius : float
         Spectral radius of generalized-α at infinite frequency (numerical damping of the stiffest modes).
     jacobian_every : int
@@ -311,7 +334,7 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
     prep = prepare(vehicle, track, defect, speed_kmh, soil=soil, clm=clm, n_per_bay=n_per_bay, dt=dt,
                    output_rate_hz=output_rate_hz, run_in=run_in, run_out=run_out, duration=duration,
                    end_margin=end_margin, defect_offset=defect_offset, rail_damping=rail_damping,
-                   dt_impact=dt_impact, impact_after=impact_after)
+                   dt_impact=dt_impact, impact_after=impact_after, dt_settle=dt_settle)
     SC, mbs, h = build(vehicle, prep, contact_mode=contact_mode, visual=visual, hook_base=hook_base)
     if int(jacobian_every) != jacobian_every or jacobian_every < 0:
         raise InputError("allowed: a whole number >= 0", key="jacobian_every", value=jacobian_every)
@@ -324,6 +347,7 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
         inputs = dict(vehicle=to_dict(vehicle), track=to_dict(track), defect=to_dict(defect),
                       speed_kmh=float(speed_kmh), clm=prep["clm"],
                       settings=dict(n_per_bay=n_per_bay, dt=dt, dt_impact=dt_impact, impact_after=impact_after,
+                                    dt_settle=dt_settle,
                                     output_rate_hz=output_rate_hz, run_in=run_in,
                                     run_out=run_out, duration=duration, end_margin=end_margin,
                                     defect_offset=defect_offset, rail_damping=rail_damping,
@@ -335,7 +359,8 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
     plan = _Schedule(prep, h, int(jacobian_every))
     raw = xa.solve(mbs, h, t_end=prep["t_end"], dt=prep["dt"], output_period=prep["out_period"],
                    spectral_radius=spectral_radius, newton_tolerance=newton_tolerance, solution_file=sol_file,
-                   solution_period=solution_period, verbose=verbose, next_segment=plan)
+                   solution_period=solution_period, verbose=verbose, next_segment=plan,
+                   absolute_tolerance=float(newton_tolerance) * float(np.min(prep["P"])))
     fe = prep["fe"]
     steps = max(raw["steps"], 1)
     meta = dict(wall_time_s=raw["wall_time_s"], cpu_time_s=raw["cpu_time_s"], total_time_s=time.perf_counter() - t_wall0,
@@ -347,7 +372,9 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
                            n_supports=len(fe.support_x), **{k: v for k, v in fe.params.items()
                                                             if not isinstance(v, dict)}),
                 newton_tolerance=newton_tolerance, jacobian_every=int(jacobian_every), spectral_radius=spectral_radius,
-                dt_impact=prep["dt_impact"], newton_tolerance_impact=newton_tolerance_impact,
+                dt_impact=prep["dt_impact"], dt_settle=prep["dt_settle"],
+                newton_tolerance_impact=newton_tolerance_impact,
+                newton_absolute_tolerance_n=float(newton_tolerance) * float(np.min(prep["P"])),
                 segments=raw["segments"],
                 step_repeats=int(h.stats.get("prestep", 0)) - raw["steps"],
                 k_hertz_axle=prep["k_axle"], static_compression_m=np.asarray(prep["delta0"]).tolist(),
