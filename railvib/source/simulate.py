@@ -171,10 +171,11 @@ class _Schedule:
     A wheel hitting a sharp defect is an impact lasting a fraction of a millisecond; its peak force converges
     only for steps of a few 1e-5 s (see the convergence tests), while the rest of the passage is resolved by
     2e-4 s. A fine window is extended in 5 ms chunks while any wheelset that just left its window is still
-    airborne or far from its static load (|F/P - 1| > 0.5): with the impact step while a wheel was airborne in
-    the last 5 ms (its landing is another impact, at an unknown time), else with ``dt_settle`` (twice the impact
-    step) while wheels in contact ring down. On the benchmark passage this keeps every peak force within 0.6 %
-    of a run with all steps halved, with 10 % fewer steps than the impact step throughout the extensions.
+    airborne or far from its static load (|F/P - 1| > 0.5): with the impact step while a wheel is airborne (in
+    the last millisecond; its landing is another impact, at an unknown time), else with ``dt_settle`` (twice the
+    impact step) while the wheels, back in contact, ring down. On the benchmark passage every peak force stays
+    within 0.6 % of a run with all steps halved, with 15 % fewer steps than the impact step throughout the
+    extensions.
     """
 
     def __init__(self, prep, handles, jacobian_every):
@@ -224,12 +225,13 @@ class _Schedule:
         for i, win in enumerate(self.fine):
             if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left[i] > 0:
                 tail = force[-int(round(0.005 / self.po)):]
-                airborne = bool(np.any(tail.min(axis=0) <= 0.0))
-                if airborne or np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
+                # airborne now (in the last millisecond): its landing, another impact, may come at any moment
+                airborne = bool(np.any(tail[-int(round(0.001 / self.po)):].min(axis=0) <= 0.0))
+                if airborne or np.any(tail.min(axis=0) <= 0.0) or \
+                        np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
                     b = self._snap(min(t + 0.005, self.T), np.ceil)
                     self.ext_left[i] -= b - t
                     win[1] = b
-                    # airborne: a landing impact may come at any moment, fine step; in contact: settle step
                     dt = self.dtf if airborne else self.dts
                     self._set_dt(dt)
                     return b, dt, self.tol_fine
