@@ -706,4 +706,4 @@ def _map(fn, n, n_work, progress):
     return out
 
 
-_VERSION = 1   # bump when the numerics change: invalidates cached results
+_VERSION = 2   # bump when the numerics change: invalidates cached results
