@@ -109,7 +109,7 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
     else:
         # the largest divisor of dt that is <= dt_settle (default 2·dt_impact) and >= dt_impact
         target = 2.0 * dt_impact if dt_settle is None else max(float(dt_settle), dt_impact)
-        dt_settle = min(dt, dt / math.floor(dt / target + 1e-9)) if target < dt else dt
+        dt_settle = dt / math.ceil(dt / target - 1e-9) if target < dt else dt
     _vehicle.check_geometry(vehicle)
     if n_per_bay < 1 or int(n_per_bay) != n_per_bay:
         raise InputError("allowed: a whole number >= 1", key="n_per_bay", value=n_per_bay)
