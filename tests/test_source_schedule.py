@@ -16,8 +16,8 @@ D = Defect(name="np", type="negative_pulse", height=2e-3, length=0.5, position=0
 
 @pytest.fixture(scope="module")
 def passage():
-    # 120 km/h over a 2 mm dip: the wheels fly and land again, so all three step sizes are used
-    return simulate(VEH, TRACK, SOIL, D, 120.0, run_in=0.5, duration=0.2, visual=False)
+    # 120 km/h over a 2 mm dip: the wheels fly and land again; with a settle step all three step sizes are used
+    return simulate(VEH, TRACK, SOIL, D, 120.0, run_in=0.5, duration=0.2, visual=False, dt_settle=5e-5)
 
 
 def test_all_three_step_sizes_are_used(passage):
@@ -45,9 +45,11 @@ def test_segments_tile_the_passage(passage):
     assert passage.meta["steps"] == int(round(np.sum((seg[:, 1] - seg[:, 0]) / seg[:, 2])))
 
 
-def test_settle_step_defaults_to_twice_the_impact_step_and_divides_dt():
+def test_settle_step_defaults_to_the_impact_step_and_divides_dt():
     p = prepare(VEH, TRACK, D, 120.0, clm=CLM)
-    assert p["dt_settle"] == pytest.approx(2 * p["dt_impact"])
+    assert p["dt_settle"] == pytest.approx(p["dt_impact"])
+    p = prepare(VEH, TRACK, D, 120.0, clm=CLM, dt_settle=5e-5)
+    assert p["dt_settle"] == pytest.approx(5e-5)
     p = prepare(VEH, TRACK, D, 120.0, clm=CLM, dt_impact=3e-5, dt_settle=7e-5)
     # dt_impact rounds down to 2e-4/7; dt_settle to the largest divisor of dt not above 7e-5: 2e-4/3
     assert p["dt_impact"] == pytest.approx(2e-4 / 7)

@@ -27,8 +27,8 @@ def bench_source(repeat: int = 3, vehicle: str = "vehicles/am96", track: str = "
         ``wall_per_simulated_s``, ``dofs``, ``steps``, ``newton_iterations_per_step``, ``jacobian_updates``,
         ``peak_memory_mb`` (peak resident set of the process), ``runs`` (each run), the case and settings.
         With ``variants``, ``variants`` holds one run each of halved steps (the convergence check) and of the
-        faster step settings (fine step 5e-5 s at the defect; 2e-4 s throughout) with their peak-force deviation
-        from the default run.
+        faster step settings (settle step 5e-5 s; fine step 5e-5 s at the defect; 2e-4 s throughout) with their
+        peak-force deviation from the default run.
     """
     import railvib
     from railvib.source import simulate
@@ -55,6 +55,7 @@ def bench_source(repeat: int = 3, vehicle: str = "vehicles/am96", track: str = "
     var = []
     if variants:
         for label, kw in (("all steps halved (convergence check)", dict(dt=1e-4, dt_impact=1.25e-5)),
+                          ("settle step 5e-5 s after the fine windows", dict(dt_settle=5e-5)),
                           ("fine step 5e-5 s at the defect", dict(dt_impact=5e-5)),
                           ("2e-4 s throughout (not converged at sharp defects)", dict(dt_impact=None))):
             t0, c0 = time.perf_counter(), time.process_time()

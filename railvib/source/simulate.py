@@ -107,8 +107,8 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
     if dt_impact is None:
         dt_settle = None
     else:
-        # the largest divisor of dt that is <= dt_settle (default 2·dt_impact) and >= dt_impact
-        target = 2.0 * dt_impact if dt_settle is None else max(float(dt_settle), dt_impact)
+        # the largest divisor of dt that is <= dt_settle (default dt_impact) and >= dt_impact
+        target = dt_impact if dt_settle is None else max(float(dt_settle), dt_impact)
         dt_settle = dt / math.ceil(dt / target - 1e-9) if target < dt else dt
     _vehicle.check_geometry(vehicle)
     if n_per_bay < 1 or int(n_per_bay) != n_per_bay:
@@ -170,12 +170,13 @@ class _Schedule:
 
     A wheel hitting a sharp defect is an impact lasting a fraction of a millisecond; its peak force converges
     only for steps of a few 1e-5 s (see the convergence tests), while the rest of the passage is resolved by
-    2e-4 s. A fine window is extended in 5 ms chunks while any wheelset that just left its window is still
-    airborne or far from its static load (|F/P - 1| > 0.5): with the impact step while a wheel is airborne (in
-    the last millisecond; its landing is another impact, at an unknown time), else with ``dt_settle`` (twice the
-    impact step) while the wheels, back in contact, ring down. On the benchmark passage every peak force stays
-    within 0.6 % of a run with all steps halved, with 15 % fewer steps than the impact step throughout the
-    extensions.
+    2e-4 s. A fine window is extended while any wheelset that just left its window is still airborne or far
+    from its static load (|F/P - 1| > 0.5): in 5 ms chunks at the impact step while a wheel was airborne in the
+    last 5 ms (its landing is another impact, at an unknown time), else in 1 ms chunks at ``dt_settle`` while
+    the wheels, back in contact, ring down. ``dt_settle`` defaults to the impact step: twice the impact step saves
+    15 % of the steps of the AM96 benchmark (peaks within 0.6 % of halved steps there), but at 200 km/h the
+    impact of a bogie's trailing wheelset, which arrives while the leading one still rings down, then moves by
+    1-2 % (step up, positive pulse), more than the 1 % convergence criterion allows.
     """
 
     def __init__(self, prep, handles, jacobian_every):
@@ -183,6 +184,7 @@ class _Schedule:
         self.dt = float(prep["dt"])
         self.dtf = prep.get("dt_impact")
         self.dts = prep.get("dt_settle") or self.dtf
+        self.settle_chunk = 0.001
         self.po = float(prep["out_period"])
         self.P = np.asarray(prep["P"], float)
         self.h = handles
@@ -225,14 +227,16 @@ class _Schedule:
         for i, win in enumerate(self.fine):
             if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left[i] > 0:
                 tail = force[-int(round(0.005 / self.po)):]
-                # airborne now (in the last millisecond): its landing, another impact, may come at any moment
-                airborne = bool(np.any(tail[-int(round(0.001 / self.po)):].min(axis=0) <= 0.0))
-                if airborne or np.any(tail.min(axis=0) <= 0.0) or \
-                        np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
-                    b = self._snap(min(t + 0.005, self.T), np.ceil)
+                airborne = bool(np.any(tail.min(axis=0) <= 0.0))
+                if airborne or np.any(np.abs(tail / self.P - 1).max(axis=0) > self.calm):
+                    # airborne in the last 5 ms: its landing, another impact, may come at any moment: 5 ms at
+                    # the impact step; in contact: 1 ms at the settle step, so that a wheel lifting off again
+                    # is seen within a millisecond
+                    settle = not airborne and self.dts != self.dtf
+                    dt, chunk = (self.dts, self.settle_chunk) if settle else (self.dtf, 0.005)
+                    b = self._snap(min(t + chunk, self.T), np.ceil)
                     self.ext_left[i] -= b - t
                     win[1] = b
-                    dt = self.dtf if airborne else self.dts
                     self._set_dt(dt)
                     return b, dt, self.tol_fine
         nxt = [a for a, b in self.fine if a > t + 1e-12]
@@ -293,8 +297,9 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
     impact_after : float, optional
         How far beyond the defect the fine step continues for each wheelset [m] (default 0.3 m).
     dt_settle : float, optional
-        Time step [s] after a fine window while a wheelset is still airborne or far from its static load
-        (default twice ``dt_impact``; rounded down to a divisor of ``dt``).
+        Time step [s] after a fine window while the wheels, in contact, are still far from their static loads
+        (default ``dt_impact``; rounded down to a divisor of ``dt``). Twice ``dt_impact`` is about 15 % faster but
+        moves the peaks of trailing wheelsets at high speed by 1-2 % (see ``_Schedule``).
     output_rate_hz : float
         Sampling rate of the stored forces [Hz] (>= 1000; default 5000).
     run_in, run_out : float
