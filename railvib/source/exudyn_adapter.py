@@ -499,7 +499,7 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
     segments = []
     t_now = 0.0
     wall = cpu = 0.0
-    steps = newton0 = jac0 = 0
+    steps = 0
     solver = None
     ss = None
     n_rows = 0                       # sensor rows already looked at
@@ -518,11 +518,15 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             t0, c0 = time.perf_counter(), time.process_time()
             if solver is None:
                 ss = _settings(dt_k, n_steps, t_now, output_period, spectral_radius, tol_k, verbose,
-                               solution_file, solution_period, append=False, solver_options=solver_options,
+                               solution_file, solution_period, solver_options=solver_options,
                                absolute_tolerance=absolute_tolerance)
                 solver = exu.MainSolverImplicitSecondOrder()
-                _console(bool(verbose))
-                if not solver.InitializeSolver(mbs, ss):
+                try:
+                    _console(bool(verbose))
+                    ok = solver.InitializeSolver(mbs, ss)
+                finally:
+                    _console(True)
+                if not ok:
                     raise RuntimeError("Exudyn's solver could not be initialised: " + str(solver.GetErrorString()))
             else:
                 ss.solution.file.writeInitialValues = False     # the segment start is the previous segment's end
@@ -533,7 +537,7 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             it.numberOfSteps = n_steps
             solver.newton.relativeTolerance = tol_k
             h.stats["dt"] = dt_k
-            newton_before, jac_before = int(it.newtonStepsCount), int(it.newtonJacobiCount)
+            newton_before = int(it.newtonStepsCount)
             try:
                 # Exudyn prints warnings to stdout (e.g. about the PreStep function's allocations): keep stdout
                 # clean for JSON output; failures still raise
@@ -566,7 +570,6 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             if solution_file is not None:
                 out.lastSolutionWritten = (math.floor(t_now / solution_period + 1e-6) + 1) * solution_period \
                     - 1e-9 * solution_period
-        newton0, jac0 = (int(solver.it.newtonStepsCount), int(solver.it.newtonJacobiCount)) if solver else (0, 0)
     finally:
         if solver is not None:
             _console(bool(verbose))
@@ -574,14 +577,15 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
                 solver.FinalizeSolver(mbs, ss)      # closes the solution file
             finally:
                 _console(True)
+    newton, jac = (int(solver.it.newtonStepsCount), int(solver.it.newtonJacobiCount)) if solver else (0, 0)
     keep = np.concatenate(rows) if rows else np.zeros(0, int)
     data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
     wdat = [np.asarray(mbs.GetSensorStoredData(s))[keep] for s in h.wheel_sensors]
     t = data[0][keep, 0] if data else np.zeros(0)
     return dict(t=t, force=np.concatenate(fs) if fs else np.zeros((0, n_w)),
                 wheel_y=np.column_stack([d[:, 2] for d in wdat]) if wdat else np.zeros((t.size, 0)),
-                wall_time_s=wall, cpu_time_s=cpu, steps=steps, newton_iterations=newton0,
-                jacobian_updates=jac0, retargets=int(h.stats.get("retargets", 0)),
+                wall_time_s=wall, cpu_time_s=cpu, steps=steps, newton_iterations=newton,
+                jacobian_updates=jac, retargets=int(h.stats.get("retargets", 0)),
                 ode2_coordinates=int(mbs.systemData.ODE2Size()), segments=segments)
 
 
@@ -608,7 +612,7 @@ def _console(flag: bool) -> None:
 
 
 def _settings(dt, n_steps, t_start, output_period, spectral_radius, newton_tolerance, verbose, solution_file,
-              solution_period, append, solver_options, absolute_tolerance=0.0):
+              solution_period, solver_options, absolute_tolerance=0.0):
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
     ti.numberOfSteps = n_steps
@@ -635,8 +639,8 @@ def _settings(dt, n_steps, t_start, output_period, spectral_radius, newton_toler
         ss.solution.file.name = str(solution_file)
         ss.solution.file.binary = False
         ss.solution.file.writePeriod = solution_period
-        ss.solution.file.append = bool(append)
-        ss.solution.file.writeInitialValues = not append
+        ss.solution.file.append = False
+        ss.solution.file.writeInitialValues = True
         ss.solution.file.export.velocities = False
         ss.solution.file.export.accelerations = False
     for key, val in (solver_options or {}).items():

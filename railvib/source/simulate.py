@@ -103,7 +103,7 @@ def prepare(vehicle, track, defect, speed_kmh: float, *, soil=None, clm=None, n_
     else:
         dt_impact = None                                 # dt is already fine enough
     if dt_settle is not None and not dt_settle > 0:
-        raise InputError("allowed: > 0 [s] or null (twice the impact step)", key="dt_settle", value=dt_settle)
+        raise InputError("allowed: > 0 [s] or null (the impact step)", key="dt_settle", value=dt_settle)
     if dt_impact is None:
         dt_settle = None
     else:
@@ -364,10 +364,11 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
     from railvib.source import exudyn_adapter as xa
     prep["tol_impact"] = newton_tolerance_impact
     plan = _Schedule(prep, h, int(jacobian_every))
+    newton_abs = float(newton_tolerance) * float(np.min(prep["P"]))      # [N]
     raw = xa.solve(mbs, h, t_end=prep["t_end"], dt=prep["dt"], output_period=prep["out_period"],
                    spectral_radius=spectral_radius, newton_tolerance=newton_tolerance, solution_file=sol_file,
                    solution_period=solution_period, verbose=verbose, next_segment=plan,
-                   absolute_tolerance=float(newton_tolerance) * float(np.min(prep["P"])))
+                   absolute_tolerance=newton_abs)
     fe = prep["fe"]
     steps = max(raw["steps"], 1)
     meta = dict(wall_time_s=raw["wall_time_s"], cpu_time_s=raw["cpu_time_s"], total_time_s=time.perf_counter() - t_wall0,
@@ -381,7 +382,7 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
                 newton_tolerance=newton_tolerance, jacobian_every=int(jacobian_every), spectral_radius=spectral_radius,
                 dt_impact=prep["dt_impact"], dt_settle=prep["dt_settle"],
                 newton_tolerance_impact=newton_tolerance_impact,
-                newton_absolute_tolerance_n=float(newton_tolerance) * float(np.min(prep["P"])),
+                newton_absolute_tolerance_n=newton_abs,
                 segments=raw["segments"],
                 step_repeats=int(h.stats.get("prestep", 0)) - raw["steps"],
                 k_hertz_axle=prep["k_axle"], static_compression_m=np.asarray(prep["delta0"]).tolist(),
