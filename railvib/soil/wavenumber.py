@@ -36,6 +36,13 @@ def gauss_legendre(n: int = N_GL):
     return np.polynomial.legendre.leggauss(n)
 
 
+def panel_nodes(a, b):
+    """Gauss–Legendre nodes (n_p, N_GL) of the panels [a_i, b_i] [rad/m] (panel-major)."""
+    t, _ = gauss_legendre()
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t
+
+
 @functools.lru_cache(maxsize=None)
 def _product_matrices(n_sub: int, n: int = N_GL):
     """Fine rule for product integration on one panel mapped to [−1, 1]: the GL nodes t_f and weights w_f of
@@ -71,10 +78,10 @@ class KxRule:
 
     def __init__(self, breakpoints, w_osc):
         bp = np.asarray(breakpoints, dtype=float)
-        t, wt = gauss_legendre()
+        _, wt = gauss_legendre()
         a, b = bp[:-1], bp[1:]
         self.a, self.b = a, b
-        self.nodes = (0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t).ravel()
+        self.nodes = panel_nodes(a, b).ravel()
         # plain GL where a panel spans at most half a period of the weight; else sub-panels of ≤ 3/4 period
         self.n_sub = np.where((b - a) <= w_osc * (1 + 1e-9), 1,
                               np.maximum(1, np.ceil((b - a) / (1.5 * w_osc) - 1e-9))).astype(int)
@@ -240,10 +247,13 @@ def zz_rz_kernel(soil, omega):
         lay = soil.halfspace
         return lambda k: _chunked(lambda kk: _halfspace_zz_rz(lay, kk, omega), k, 2)
 
-    def f(kk):
-        (_, fxz, _, fzz), _ = _flex(soil, kk, omega, sh=False)
-        return fzz, -fxz
-    return lambda k: _chunked(f, k, 2)
+    return lambda k: _chunked(lambda kk: _layered_zz_rz(soil, omega, kk), k, 2)
+
+
+def _layered_zz_rz(soil, omega, k):
+    """F_zz and F_rz (z up) of a layered soil at wavenumbers k [rad/m], by the direct stiffness method."""
+    (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
+    return fzz, -fxz
 
 def _singular_wavenumbers(soil, omega):
     """Complex wavenumbers near which the 2.5D functions vary fast: branch points of the half-space and the
@@ -291,7 +301,7 @@ def ky_rule(soil, omega, r_max, r_min, **kw):
     bp = ky_breakpoints(soil, omega, r_max, r_min, **kw)
     t, wt = gauss_legendre()
     a, b = bp[:-1], bp[1:]
-    nodes = (0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t).ravel()
+    nodes = panel_nodes(a, b).ravel()
     weights = (0.5 * (b - a)[:, None] * wt).ravel()
     return nodes, weights
 
@@ -331,7 +341,7 @@ class RadialTable:
         self.n_out = n_out
         self.powers = tuple(powers) if powers is not None else (1,) * n_out
         a, b = bp[:-1], bp[1:]
-        nodes = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t
+        nodes = panel_nodes(a, b)
         vals = fun(nodes.ravel()) if values is None else values
         if n_out == 1 and values is None:
             vals = (vals,)
@@ -421,16 +431,11 @@ def _layered_nodal(soil, omega, k_lo, k_hi):
     if hit is not None and hit[0][-1] >= k_hi:
         return np.array(hit[0]), hit[2], hit[3]
     bp, w = _radial_state(soil, omega, k_lo, k_hi, state=None if hit is None else hit[:2])
-    t, _ = gauss_legendre()
     n_old = 0 if hit is None else len(hit[0]) - 1
     a = np.array(bp[n_old:-1])
     b = np.array(bp[n_old + 1:])
-    nodes = (0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * t).ravel()
-
-    def fun(k):
-        (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
-        return fzz, -fxz
-    fzz, frz = _chunked(fun, nodes, 2)
+    nodes = panel_nodes(a, b).ravel()
+    fzz, frz = _chunked(lambda k: _layered_zz_rz(soil, omega, k), nodes, 2)
     if hit is not None:
         fzz = np.concatenate([hit[2], fzz])
         frz = np.concatenate([hit[3], frz])
@@ -510,8 +515,8 @@ def remainder_kernel(soil, omega, k_lo, k_hi, kc, zz, rz=None, table=None):
             return rem(k, *_halfspace_zz_rz(lay, k, omega))
     else:
         def direct(k):
-            (_, fxz, _, fzz), _ = _flex(soil, k, omega, sh=False)
-            return rem(k, fzz) if rz is None else rem(k, fzz, -fxz)
+            fzz, frz = _layered_zz_rz(soil, omega, k)
+            return rem(k, fzz) if rz is None else rem(k, fzz, frz)
 
     if soil.is_homogeneous or table is False:
         def evaluate(k):
@@ -526,7 +531,6 @@ def remainder_kernel(soil, omega, k_lo, k_hi, kc, zz, rz=None, table=None):
         return evaluate
     # k·rem_zz and k²·rem_rz are smooth at k → 0 also in the static case (F ~ 1/k there)
     bp, fzz, frz = _layered_nodal(soil, omega, k_lo, k_hi)
-    t, _ = gauss_legendre()
-    nodes = (0.5 * (bp[:-1] + bp[1:])[:, None] + 0.5 * (bp[1:] - bp[:-1])[:, None] * t).ravel()
+    nodes = panel_nodes(bp[:-1], bp[1:]).ravel()
     vals = rem(nodes, fzz) if rz is None else rem(nodes, fzz, frz)
     return RadialTable(None, bp, n_out, powers=(1, 2)[:n_out], values=vals).real
