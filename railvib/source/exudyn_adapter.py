@@ -24,6 +24,7 @@ Layout (see ``/work/shared/design/exudyn-notes.md``):
 """
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import itertools
@@ -521,11 +522,8 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
                                solution_file, solution_period, solver_options=solver_options,
                                absolute_tolerance=absolute_tolerance)
                 solver = exu.MainSolverImplicitSecondOrder()
-                try:
-                    _console(bool(verbose))
+                with _console_output(verbose):
                     ok = solver.InitializeSolver(mbs, ss)
-                finally:
-                    _console(True)
                 if not ok:
                     raise RuntimeError("Exudyn's solver could not be initialised: " + str(solver.GetErrorString()))
             else:
@@ -538,13 +536,8 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             solver.newton.relativeTolerance = tol_k
             h.stats["dt"] = dt_k
             newton_before = int(it.newtonStepsCount)
-            try:
-                # Exudyn prints warnings to stdout (e.g. about the PreStep function's allocations): keep stdout
-                # clean for JSON output; failures still raise
-                _console(bool(verbose))
+            with _console_output(verbose):
                 ok = solver.SolveSteps(mbs, ss)
-            finally:
-                _console(True)
             if not ok:
                 raise RuntimeError(f"Exudyn's solver did not converge (segment {t_now:g}-{t1:g} s, dt = {dt_k:g} s)")
             steps += int(it.currentStepIndex) - 1
@@ -572,11 +565,8 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
                     - 1e-9 * solution_period
     finally:
         if solver is not None:
-            _console(bool(verbose))
-            try:
+            with _console_output(verbose):
                 solver.FinalizeSolver(mbs, ss)      # closes the solution file
-            finally:
-                _console(True)
     newton, jac = (int(solver.it.newtonStepsCount), int(solver.it.newtonJacobiCount)) if solver else (0, 0)
     keep = np.concatenate(rows) if rows else np.zeros(0, int)
     data = [np.asarray(mbs.GetSensorStoredData(s)) for s in h.contact_sensors]
@@ -601,6 +591,17 @@ def _new_samples(tk, t_last: float, period: float) -> np.ndarray:
             sel[i] = True
             last = tk[i]
     return sel
+
+
+@contextlib.contextmanager
+def _console_output(verbose):
+    """Exudyn's console output only if ``verbose``: it prints warnings to stdout (e.g. about the PreStep
+    function's allocations), and stdout must stay clean for JSON output; failures still raise."""
+    _console(bool(verbose))
+    try:
+        yield
+    finally:
+        _console(True)
 
 
 def _console(flag: bool) -> None:
