@@ -20,10 +20,11 @@ Layout (see ``/work/shared/design/exudyn-notes.md``):
   Its force user function is symbolic (compiled expression tree, 6 < 8 coordinates: trap 2) or Python. A
   ``PreStepUserFunction`` moves each element on to the next rail element (``AssembleLTGLists`` and a Jacobian
   update every few steps: trap 3) and passes the time-dependent numbers (Hermite weights of x_c, wheel-path
-  height r(x_c)) as symbolic variables.
+  height r(x_c)) in named symbolic variables of each wheel.
 """
 from __future__ import annotations
 
+import bisect
 import contextlib
 import importlib
 import importlib.util
@@ -253,9 +254,11 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
     The contact point of wheelset j is at x_c = x0_j + v·t. Everything that depends on t only is evaluated in
     the PreStep function at the END of the step (Exudyn passes that time; generalized-α evaluates the forces
     there) and handed to the force function as numbers: the Hermite weights N_1..N_4 of x_c in its rail element
-    and the wheel-path height r(x_c). The force function itself is then a small expression of the coordinates
-    only, δ = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5 — symbolic (an Exudyn expression tree evaluated in
-    C++; 4× cheaper than one that also recomputes N(ξ(t))) or Python, identical equations.
+    and the wheel-path height r(x_c), in named symbolic variables per wheel (w = [N1, N2, N3, N4, 0, −1] and r)
+    that the compiled expression reads by reference. The force function itself is then a small expression of
+    the coordinates only, δ = w·q + r = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5, generalized force −F·w —
+    symbolic (an Exudyn expression tree evaluated in C++; cheaper than one that also recomputes N(ξ(t)), which
+    cost 0.35 s more per 6,000 steps) or Python, identical equations.
     """
     x0 = [float(v) for v in np.asarray(x0, float)]
     n_w = len(x0)
@@ -272,67 +275,69 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
 
     # The PreStep function runs once per step (tens of thousands of times): plain Python floats over the 12 or so
     # wheels are several times cheaper than small numpy arrays.
-    def kinematics(t):
-        """Element index, Hermite weights [N1, N2, N3, N4] and wheel-path height [m] of each contact point."""
-        es, Ns, rs = [], [], []
-        for xj in x0:
+    pxl, pzl = px.tolist(), pz.tolist()
+
+    def path_height(xc):
+        """Wheel-path height r(x_c) [m]; flat outside its table (as np.interp, same formula)."""
+        if xc <= px_lo:
+            return pz_lo
+        if xc >= px_hi:
+            return pz_hi
+        i = bisect.bisect_right(pxl, xc) - 1
+        return (pzl[i + 1] - pzl[i]) / (pxl[i + 1] - pxl[i]) * (xc - pxl[i]) + pzl[i]
+
+    def kinematics(t, elements, weights, heights):
+        """Element index, weights ``[N1, N2, N3, N4, 0, -1]`` (Hermite weights of x_c in its element, then the
+        wheel's x and y: δ = weights·q + r) and wheel-path height r [m] of every contact point at time t, written
+        into ``elements``, ``weights`` and ``heights``."""
+        for j, xj in enumerate(x0):
             xc = xj + v * t
             e = int((xc - xs) * inv_le)
             e = 0 if e < 0 else (n_el - 1 if e > n_el - 1 else e)
             xi = (xc - xn[e]) * inv_le
             xi2 = xi * xi
             xi3 = xi2 * xi
-            es.append(e)
-            Ns.append((1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)))
-            # the path is flat outside its table (np.interp holds the end values)
-            rs.append(pz_lo if xc <= px_lo else (pz_hi if xc >= px_hi else float(np.interp(xc, px, pz))))
-        return es, Ns, rs
+            elements[j] = e
+            weights[j] = [1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2),
+                          0.0, -1.0]
+            heights[j] = path_height(xc)
 
-    e_cur, N0, r0 = kinematics(0.0)
-    state = dict(N=N0, r=r0, retargets=0, prestep=0, signal=True, jacobian_every=8, since=0, time=0.0)
-    prefix = f"railvib{next(_uid)}_{os.getpid()}_"
+    e_cur, e_new, wts, hts = [0] * n_w, [0] * n_w, [None] * n_w, [0.0] * n_w
+    kinematics(0.0, e_cur, wts, hts)
+    state = dict(weights=wts, heights=hts, retargets=0, prestep=0, signal=True, jacobian_every=8, since=0,
+                 time=0.0)
     esym = exu.symbolic
-    V = esym.variables
-    names = [[f"{prefix}w{j}n{i}" for i in range(4)] + [f"{prefix}w{j}r"] for j in range(n_w)]
-
-    r_last = [None] * n_w
-
-    def publish():
-        if mode == "symbolic":
-            vset = V.Set
-            for j, nm, Nj, rj in zip(range(n_w), names, state["N"], state["r"]):
-                vset(nm[0], Nj[0])
-                vset(nm[1], Nj[1])
-                vset(nm[2], Nj[2])
-                vset(nm[3], Nj[3])
-                if rj != r_last[j]:              # the path height changes only on the defect
-                    vset(nm[4], rj)
-                    r_last[j] = rj
-
-    publish()
+    # Per wheel a named symbolic 6-vector w (< 8 entries: trap 2) and a named scalar r, referenced by the compiled
+    # force function and updated in place by the PreStep function. δ = w·q + r and the generalized force −F·w are
+    # one dot product and one scaled vector: indexing q[i] or w[i] in the expression copies the whole vector
+    # each time, which made the force function about 6 times dearer.
+    prefix = f"railvib{next(_uid)}_{os.getpid()}_"
+    w_sym = [esym.Vector(f"{prefix}w{j}", wts[j]) for j in range(n_w)]
+    r_sym = [esym.Real(f"{prefix}r{j}", hts[j]) for j in range(n_w)]
+    r_set = list(hts)
+    h.keep += [w_sym, r_sym]
     zero6 = _empty_container(6)
     h.keep.append(zero6)
     ka = float(k_axle)
 
     def make_symbolic(j):
-        nm = names[j]
+        w, r = w_sym[j], r_sym[j]
 
         def force(mbs_, t, itemNumber, q, q_t):
             q.SetVector([0.0] * 6)      # the recorder passes size-0 vectors (trap 2)
             q_t.SetVector([0.0] * 6)
-            n1, n2, n3, n4, r = (V.Get(nm[0]), V.Get(nm[1]), V.Get(nm[2]), V.Get(nm[3]), V.Get(nm[4]))
-            delta = n1 * q[0] + n2 * q[1] + n3 * q[2] + n4 * q[3] + r - q[5]
+            delta = w * q + r           # dot product
             dp = esym.max(delta, esym.Real(0.0))
             F = ka * dp * esym.sqrt(dp)
-            return [-F * n1, -F * n2, -F * n3, -F * n4, esym.Real(0.0), F]
+            return -F * w
         return force
 
     def make_python(j):
         def force(mbs_, t, itemNumber, q, q_t):
-            n1, n2, n3, n4 = state["N"][j]
-            delta = n1 * q[0] + n2 * q[1] + n3 * q[2] + n4 * q[3] + state["r"][j] - q[5]
+            w = wts[j]
+            delta = w[0] * q[0] + w[1] * q[1] + w[2] * q[2] + w[3] * q[3] + w[5] * q[5] + hts[j]
             F = ka * delta * np.sqrt(delta) if delta > 0 else 0.0
-            return [-F * n1, -F * n2, -F * n3, -F * n4, 0.0, F]
+            return [-F * w[0], -F * w[1], -F * w[2], -F * w[3], 0.0, -F * w[5]]
         return force
 
     for j in range(n_w):
@@ -349,19 +354,24 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
         h.keep.append(uf)                        # keep the (expression tree of the) user function alive
         h.contact_objects.append(int(oc))
     contacts = h.contact_objects
+    symbolic = mode == "symbolic"
 
     def pre_step(mbs_, t):
         # t is already the END of the step (Exudyn's convention), where generalized-α evaluates the forces
         state["prestep"] += 1
         state["time"] = t
-        e_new, state["N"], state["r"] = kinematics(t)
+        kinematics(t, e_new, wts, hts)
         changed = False
         for j in range(n_w):
+            if symbolic:
+                w_sym[j].SetVector(wts[j])
+                if hts[j] != r_set[j]:          # the path height changes only on the defect
+                    r_sym[j].SetValue(hts[j])
+                    r_set[j] = hts[j]
             if e_new[j] != e_cur[j]:
                 e = e_cur[j] = e_new[j]
                 mbs_.SetObjectParameter(contacts[j], "nodeNumbers", [rail[e], rail[e + 1], wn[j]])
                 changed = True
-        publish()
         if changed:
             mbs_.AssembleLTGLists()              # new nodeNumbers take effect only after this (trap 3)
             state["retargets"] += 1
@@ -475,12 +485,13 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
 
     Without ``next_segment`` one run from 0 to ``t_end`` with step ``dt``. With it, the run is split into
     segments of different step sizes: ``next_segment(t, force)`` gets the time reached and the contact forces
-    stored so far (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance])`` or None to
-    stop. One Exudyn solver object integrates all segments: between segments only its step size, end time and
+    stored so far (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance[,
+    absolute_tolerance]])`` or None to stop. One Exudyn solver object integrates all segments: between segments only its step size, end time and
     Newton tolerance change, so the generalized-α state (including its algorithmic accelerations) carries on
     unchanged and no restart transient or re-initialisation cost arises. Segment ends must lie on the output grid.
 
-    ``absolute_tolerance`` [N]: Newton also stops when the residual norm falls below it (0: relative only).
+    ``absolute_tolerance`` [N]: Newton also stops when the residual norm falls below it (0: relative only); a
+    segment may set its own.
 
     ``solver_options`` sets further Exudyn simulation settings by dotted name, e.g.
     ``{"timeIntegration.newton.maxIterations": 30}``.
@@ -513,6 +524,7 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
                 break
             t1, dt_k = float(seg[0]), float(seg[1])
             tol_k = seg[2] if len(seg) > 2 else newton_tolerance
+            atol_k = seg[3] if len(seg) > 3 else absolute_tolerance
             n_steps = int(round((t1 - t_now) / dt_k))
             if n_steps < 1:
                 break
@@ -520,7 +532,7 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             if solver is None:
                 ss = _settings(dt_k, n_steps, t_now, output_period, spectral_radius, tol_k, verbose,
                                solution_file, solution_period, solver_options=solver_options,
-                               absolute_tolerance=absolute_tolerance)
+                               absolute_tolerance=atol_k)
                 solver = exu.MainSolverImplicitSecondOrder()
                 with _console_output(verbose):
                     ok = solver.InitializeSolver(mbs, ss)
@@ -534,6 +546,7 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
             it.initialStepSize = dt_k
             it.numberOfSteps = n_steps
             solver.newton.relativeTolerance = tol_k
+            solver.newton.absoluteTolerance = max(float(atol_k), 1e-10)
             h.stats["dt"] = dt_k
             newton_before = int(it.newtonStepsCount)
             with _console_output(verbose):
