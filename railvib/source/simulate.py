@@ -194,6 +194,9 @@ class _Schedule:
         # with the short steps the predictor is close and the step's initial residual small: a relative 1e-3 of
         # it is as accurate as 1e-4 with the long steps (tests/test_source_convergence.py) and saves iterations
         self.tol_fine = float(prep.get("tol_impact", 1e-3))
+        self.tol = float(prep.get("tol", 1e-4))
+        # absolute Newton floors [N] of the long and the short steps (see simulate's newton_floor)
+        self.atol, self.atol_fine = float(prep.get("atol", 0.0)), float(prep.get("atol_impact", 0.0))
         w = np.clip(np.asarray(prep["impact_windows"], float), 0.0, self.T)
         w = w[w[:, 1] > w[:, 0]]
         merged = []
@@ -218,11 +221,11 @@ class _Schedule:
             return None
         if self.dtf is None:
             self._set_dt(self.dt)
-            return self.T, self.dt
+            return self.T, self.dt, self.tol, self.atol
         for a, b in self.fine:
             if a - 1e-12 <= t < b - 1e-12:            # inside a fine window
                 self._set_dt(self.dtf)
-                return b, self.dtf, self.tol_fine
+                return b, self.dtf, self.tol_fine, self.atol_fine
         # just after a fine window: extend it while the wheels are still violent
         for i, win in enumerate(self.fine):
             if abs(t - win[1]) < 1e-9 and force.shape[0] and self.ext_left[i] > 0:
@@ -238,10 +241,10 @@ class _Schedule:
                     self.ext_left[i] -= b - t
                     win[1] = b
                     self._set_dt(dt)
-                    return b, dt, self.tol_fine
+                    return b, dt, self.tol_fine, self.atol_fine
         nxt = [a for a, b in self.fine if a > t + 1e-12]
         self._set_dt(self.dt)
-        return (min(nxt) if nxt else self.T), self.dt
+        return (min(nxt) if nxt else self.T), self.dt, self.tol, self.atol
 
 
 def build(vehicle, prep: dict, *, contact_mode: str = "symbolic", visual: bool = True, hook_base=None,
@@ -262,7 +265,8 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
              duration: float | None = None, end_margin: float = 10.0, defect_offset: float | None = None,
              rail_damping: float = 0.0, contact_mode: str = "symbolic", newton_tolerance: float = 1e-4,
              spectral_radius: float = 0.8, jacobian_every: int = 8, dt_impact: float | None = 2.5e-5,
-             newton_tolerance_impact: float = 1e-3,
+             newton_tolerance_impact: float = 1e-3, newton_floor: float | None = None,
+             newton_floor_impact: float | None = None,
              dt_settle: float | None = None, impact_after: float | None = None, out_dir=None,
              solution_period: float = 0.01, hook_base=None,
              visual: bool = True, verbose: int = 0) -> SourceResult:
@@ -317,10 +321,17 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
         Symbolic (C++) or Python contact user functions; same equations.
     newton_tolerance, newton_tolerance_impact : float
         Relative Newton tolerance (residual / residual at the step's predictor) with the long and the short steps.
-        Newton also stops once the residual norm is below ``newton_tolerance`` times the smallest static axle
-        load [N]: such a force imbalance changes the contact forces by less than the relative criterion already
-        allows (measured on a quiet passage: 28 N from the converged forces either way) and saves the last,
-        useless iteration of most long steps.
+    newton_floor, newton_floor_impact : float, optional
+        Absolute Newton floors with the long and the short steps, as fractions of the smallest static axle load:
+        Newton also stops once the residual norm [N] is below floor × min(P) (defaults 10 × ``newton_tolerance``
+        and ``newton_tolerance``, i.e. 1e-3 and 1e-4; a tight ``newton_tolerance`` thus tightens both). On the long steps the modified-Newton
+        Jacobian goes stale as the contact points move along the rail (one step after an update the first
+        iteration leaves about 1e-3 of the predictor residual at 120 km/h, 1e-2 after seven steps), so the
+        relative criterion alone asks for 2-3 iterations per long step; a floor of 1e-3·P (112 N for the AM96)
+        cuts them from 2.18 to 1.43 per long step on the AM96 benchmark. There, against a 1e-8/1e-8 solve:
+        quiet-phase force error 22.6 N rms (15.1 N with a floor of 1e-4·P), no bias (< 1 N), peaks unchanged
+        (0.030 %), error energy in the 1-500 Hz force spectrum 4.26e-4 of the signal's (4.13e-4). The short
+        steps, where the peaks form, keep 1e-4·P (tests/test_source_newton.py).
     spectral_radius : float
         Spectral radius of generalized-α at infinite frequency (numerical damping of the stiffest modes).
     jacobian_every : int
@@ -362,9 +373,19 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
                       hook_base=str(hook_base) if hook_base else None, solution_period=solution_period)
         (out / INPUTS_FILE).write_text(json.dumps(inputs, indent=1))
     from railvib.source import exudyn_adapter as xa
-    prep["tol_impact"] = newton_tolerance_impact
+    if newton_floor is None:
+        newton_floor = 10.0 * newton_tolerance
+    if newton_floor_impact is None:
+        newton_floor_impact = newton_tolerance
+    for key, val in (("newton_floor", newton_floor), ("newton_floor_impact", newton_floor_impact)):
+        if not (isinstance(val, (int, float)) and 0 <= val < 1):
+            raise InputError("allowed: 0 <= value < 1 (a fraction of the smallest static axle load)", key=key,
+                             value=val)
+    p_min = float(np.min(prep["P"]))
+    newton_abs, newton_abs_impact = float(newton_floor) * p_min, float(newton_floor_impact) * p_min     # [N]
+    prep.update(tol=float(newton_tolerance), tol_impact=float(newton_tolerance_impact), atol=newton_abs,
+                atol_impact=newton_abs_impact)
     plan = _Schedule(prep, h, int(jacobian_every))
-    newton_abs = float(newton_tolerance) * float(np.min(prep["P"]))      # [N]
     raw = xa.solve(mbs, h, t_end=prep["t_end"], dt=prep["dt"], output_period=prep["out_period"],
                    spectral_radius=spectral_radius, newton_tolerance=newton_tolerance, solution_file=sol_file,
                    solution_period=solution_period, verbose=verbose, next_segment=plan,
@@ -382,7 +403,8 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
                 newton_tolerance=newton_tolerance, jacobian_every=int(jacobian_every), spectral_radius=spectral_radius,
                 dt_impact=prep["dt_impact"], dt_settle=prep["dt_settle"],
                 newton_tolerance_impact=newton_tolerance_impact,
-                newton_absolute_tolerance_n=newton_abs,
+                newton_absolute_tolerance_n=newton_abs, newton_absolute_tolerance_impact_n=newton_abs_impact,
+                newton_floor=float(newton_floor), newton_floor_impact=float(newton_floor_impact),
                 segments=raw["segments"],
                 step_repeats=int(h.stats.get("prestep", 0)) - raw["steps"],
                 k_hertz_axle=prep["k_axle"], static_compression_m=np.asarray(prep["delta0"]).tolist(),
