@@ -310,7 +310,8 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
     # Per wheel a named symbolic 6-vector w (< 8 entries: trap 2) and a named scalar r, referenced by the compiled
     # force function and updated in place by the PreStep function. δ = w·q + r and the generalized force −F·w are
     # one dot product and one scaled vector: indexing q[i] or w[i] in the expression copies the whole vector
-    # each time, which made the force function about 6 times dearer.
+    # each time (callgrind, AM96 benchmark: the contact force calls took 16.4e9 instructions written with
+    # indexing, 4.9e9 like this).
     prefix = f"railvib{next(_uid)}_{os.getpid()}_"
     w_sym = [esym.Vector(f"{prefix}w{j}", wts[j]) for j in range(n_w)]
     r_sym = [esym.Real(f"{prefix}r{j}", hts[j]) for j in range(n_w)]
