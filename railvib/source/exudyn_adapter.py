@@ -251,14 +251,14 @@ def _add_track(mbs, fe, u0, h: Handles, visual: bool, visual_scale: float):
 def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
     """One 6-coordinate contact element per wheelset, re-targeted along the rail in a PreStep function.
 
-    The contact point of wheelset j is at x_c = x0_j + v·t. Everything that depends on t only is evaluated in
-    the PreStep function at the END of the step (Exudyn passes that time; generalized-α evaluates the forces
-    there) and handed to the force function as numbers: the Hermite weights N_1..N_4 of x_c in its rail element
-    and the wheel-path height r(x_c), in named symbolic variables per wheel (w = [N1, N2, N3, N4, 0, −1] and r)
-    that the compiled expression reads by reference. The force function itself is then a small expression of
-    the coordinates only, δ = w·q + r = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5, generalized force −F·w —
-    symbolic (an Exudyn expression tree evaluated in C++; cheaper than one that also recomputes N(ξ(t)), which
-    cost 0.35 s more per 6,000 steps) or Python, identical equations.
+    The contact point of wheelset j is at x_c = x0_j + v·t. Everything that depends on t only is evaluated in the
+    PreStep function at the END of the step (Exudyn passes that time; generalized-α evaluates the forces there) and
+    handed to the force function as numbers: the Hermite weights N_1..N_4 of x_c in its rail element and the
+    wheel-path height r(x_c), in named symbolic variables per wheel (w = [N1, N2, N3, N4, 0, −1] and r) that the
+    compiled expression reads by reference. The force function itself is then a small expression of the coordinates
+    only, δ = w·q + r = N·q_rail + r − y_wheel, F = K·max(δ, 0)^1.5, generalized force −F·w — symbolic (an Exudyn
+    expression tree evaluated in C++; cheaper than one that also recomputes N(ξ(t)), which cost 0.35 s more per
+    6,000 steps) or Python, identical equations.
     """
     x0 = [float(v) for v in np.asarray(x0, float)]
     n_w = len(x0)
@@ -304,8 +304,7 @@ def _add_contacts(mbs, fe, path, x0, speed, k_axle, h: Handles, mode: str):
 
     e_cur, e_new, wts, hts = [0] * n_w, [0] * n_w, [None] * n_w, [0.0] * n_w
     kinematics(0.0, e_cur, wts, hts)
-    state = dict(weights=wts, heights=hts, retargets=0, prestep=0, signal=True, jacobian_every=8, since=0,
-                 time=0.0)
+    state = dict(retargets=0, prestep=0, signal=True, jacobian_every=8, since=0, time=0.0)
     esym = exu.symbolic
     # Per wheel a named symbolic 6-vector w (< 8 entries: trap 2) and a named scalar r, referenced by the compiled
     # force function and updated in place by the PreStep function. δ = w·q + r and the generalized force −F·w are
@@ -484,11 +483,11 @@ def solve(mbs, h: Handles, *, t_end: float, dt: float, output_period: float, spe
           absolute_tolerance: float = 0.0) -> dict:
     """Assemble and run Exudyn's generalized-α solver; return stored sensor data as numpy arrays.
 
-    Without ``next_segment`` one run from 0 to ``t_end`` with step ``dt``. With it, the run is split into
-    segments of different step sizes: ``next_segment(t, force)`` gets the time reached and the contact forces
-    stored so far (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance[,
-    absolute_tolerance]])`` or None to stop. One Exudyn solver object integrates all segments: between segments only its step size, end time and
-    Newton tolerance change, so the generalized-α state (including its algorithmic accelerations) carries on
+    Without ``next_segment`` one run from 0 to ``t_end`` with step ``dt``. With it, the run is split into segments
+    of different step sizes: ``next_segment(t, force)`` gets the time reached and the contact forces stored so far
+    (n_t, n_w) and returns the next ``(t_end_segment, dt_segment[, newton_tolerance[, absolute_tolerance]])`` or
+    None to stop. One Exudyn solver object integrates all segments: between segments only its step size, end time
+    and Newton tolerances change, so the generalized-α state (including its algorithmic accelerations) carries on
     unchanged and no restart transient or re-initialisation cost arises. Segment ends must lie on the output grid.
 
     ``absolute_tolerance`` [N]: Newton also stops when the residual norm falls below it (0: relative only); a

@@ -323,15 +323,15 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
         Relative Newton tolerance (residual / residual at the step's predictor) with the long and the short steps.
     newton_floor, newton_floor_impact : float, optional
         Absolute Newton floors with the long and the short steps, as fractions of the smallest static axle load:
-        Newton also stops once the residual norm [N] is below floor × min(P) (defaults 10 × ``newton_tolerance``
-        and ``newton_tolerance``, i.e. 1e-3 and 1e-4; a tight ``newton_tolerance`` thus tightens both). On the long steps the modified-Newton
-        Jacobian goes stale as the contact points move along the rail (one step after an update the first
-        iteration leaves about 1e-3 of the predictor residual at 120 km/h, 1e-2 after seven steps), so the
-        relative criterion alone asks for 2-3 iterations per long step; a floor of 1e-3·P (112 N for the AM96)
-        cuts them from 2.18 to 1.43 per long step on the AM96 benchmark. There, against a 1e-8/1e-8 solve:
+        Newton also stops once the residual norm [N] is below floor × min(P) (defaults 10 × ``newton_tolerance`` and
+        ``newton_tolerance``, i.e. 1e-3 and 1e-4; a tight ``newton_tolerance`` thus tightens both). On the long
+        steps the modified-Newton Jacobian goes stale as the contact points move along the rail (one step after an
+        update the first iteration leaves about 1e-3 of the predictor residual at 120 km/h, 1e-2 after seven steps),
+        so the relative criterion alone asks for 2-3 iterations per long step; a floor of 1e-3·P (112 N for the
+        AM96) cuts them from 2.18 to 1.43 per long step on the AM96 benchmark. There, against a 1e-8/1e-8 solve:
         quiet-phase force error 22.6 N rms (15.1 N with a floor of 1e-4·P), no bias (< 1 N), peaks unchanged
-        (0.030 %), error energy in the 1-500 Hz force spectrum 4.26e-4 of the signal's (4.13e-4). The short
-        steps, where the peaks form, keep 1e-4·P (tests/test_source_newton.py).
+        (0.030 %), error energy in the 1-500 Hz force spectrum 4.26e-4 of the signal's (4.13e-4). The short steps,
+        where the peaks form, keep 1e-4·P (tests/test_source_newton.py).
     spectral_radius : float
         Spectral radius of generalized-α at infinite frequency (numerical damping of the stiffest modes).
     jacobian_every : int
@@ -349,6 +349,15 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
     SourceResult
     """
     t_wall0 = time.perf_counter()
+    # checked before anything is built or written
+    if newton_floor is None:
+        newton_floor = 10.0 * newton_tolerance
+    if newton_floor_impact is None:
+        newton_floor_impact = newton_tolerance
+    for key, val in (("newton_floor", newton_floor), ("newton_floor_impact", newton_floor_impact)):
+        if not (isinstance(val, (int, float)) and 0 <= val < 1):
+            raise InputError("allowed: 0 <= value < 1 (a fraction of the smallest static axle load)", key=key,
+                             value=val)
     prep = prepare(vehicle, track, defect, speed_kmh, soil=soil, clm=clm, n_per_bay=n_per_bay, dt=dt,
                    output_rate_hz=output_rate_hz, run_in=run_in, run_out=run_out, duration=duration,
                    end_margin=end_margin, defect_offset=defect_offset, rail_damping=rail_damping,
@@ -373,14 +382,6 @@ def simulate(vehicle, track, soil, defect, speed_kmh: float, *, clm=None, n_per_
                       hook_base=str(hook_base) if hook_base else None, solution_period=solution_period)
         (out / INPUTS_FILE).write_text(json.dumps(inputs, indent=1))
     from railvib.source import exudyn_adapter as xa
-    if newton_floor is None:
-        newton_floor = 10.0 * newton_tolerance
-    if newton_floor_impact is None:
-        newton_floor_impact = newton_tolerance
-    for key, val in (("newton_floor", newton_floor), ("newton_floor_impact", newton_floor_impact)):
-        if not (isinstance(val, (int, float)) and 0 <= val < 1):
-            raise InputError("allowed: 0 <= value < 1 (a fraction of the smallest static axle load)", key=key,
-                             value=val)
     p_min = float(np.min(prep["P"]))
     newton_abs, newton_abs_impact = float(newton_floor) * p_min, float(newton_floor_impact) * p_min     # [N]
     prep.update(tol=float(newton_tolerance), tol_impact=float(newton_tolerance_impact), atol=newton_abs,
